@@ -66,10 +66,12 @@ xt::xtensor<double, 2> load_f64(const std::string& path) {
 
 template <class Queue>
 int run(const film::fmm_problem& pb, const film::fmm_options& opt, std::size_t rows, std::size_t cols, int repeat,
-        const std::string& out_path) {
+        const std::string& out_path, bool no_field) {
   film::fmm_workspace<Queue> ws(rows, cols);
   xt::xtensor<double, 2> out = xt::zeros<double>({rows, cols});
-  const auto view = film::make_view(out.data(), rows, cols);
+  // --no-field: solve into the workspace only, as FILM's navigator does (it reads the agent's
+  // window with ws.value()); the field is copied to `out` once after the timed solves.
+  const auto view = no_field ? film::strided_view<double, 2>{} : film::make_view(out.data(), rows, cols);
   std::vector<double> ms, cpu;
   film::fmm_result res;
   const auto thread_ms = [] {
@@ -91,6 +93,9 @@ int run(const film::fmm_problem& pb, const film::fmm_options& opt, std::size_t r
   };
   std::fprintf(stderr, "solve_ms=%.6f cpu_ms=%.6f status=%s frozen=%zu unreached=%zu blocked=%zu max_value=%.17g\n",
                median(ms), median(cpu), status_name(res.status), res.frozen, res.unreached, res.blocked, res.max_value);
+  if (no_field)
+    for (std::size_t r = 0; r < rows; ++r)
+      for (std::size_t c = 0; c < cols; ++c) out(r, c) = ws.value(r, c);
   if (!out_path.empty()) film::save_npy(out_path, out);
   return res.status == film::fmm_status::no_source ? 3 : 0;
 }
@@ -102,7 +107,7 @@ int main(int argc, char** argv) {
   std::string mask_path, speed_path, sources_path, phi_path, query_path, out_path, queue = "heap";
   film::fmm_options opt;
   int repeat = 1;
-  bool textbook = false;
+  bool textbook = false, no_field = false;
   app.add_option("--mask", mask_path, "H×W uint8/bool traversable mask (1 = traversable)");
   app.add_option("--speed", speed_path, "H×W float64/float32 speed (> 0; 0 = blocked): travel time");
   app.add_option("--sources", sources_path, "K×2 int32 source cells (row, col)");
@@ -119,6 +124,8 @@ int main(int argc, char** argv) {
   app.add_option("--heuristic-weight", opt.heuristic_weight, "FMM* weight in (0, 1]");
   app.add_flag("--unblock-sources", opt.unblock_sources, "sources on blocked cells become traversable (FILM)");
   app.add_flag("--textbook", textbook, "textbook order-2 rule instead of scikit-fmm's (see fmm_options::skfmm_rule)");
+  app.add_flag("--no-field", no_field,
+               "time the solve without copying the H×W field (values stay in the workspace, as in the navigator)");
   CLI11_PARSE(app, argc, argv);
   opt.skfmm_rule = !textbook;
 
@@ -162,8 +169,8 @@ int main(int argc, char** argv) {
       queries = load_cells(query_path);
       pb.queries = queries;
     }
-    return queue == "heap" ? run<film::binary_heap_queue>(pb, opt, rows, cols, repeat, out_path)
-                           : run<film::untidy_queue>(pb, opt, rows, cols, repeat, out_path);
+    return queue == "heap" ? run<film::binary_heap_queue>(pb, opt, rows, cols, repeat, out_path, no_field)
+                           : run<film::untidy_queue>(pb, opt, rows, cols, repeat, out_path, no_field);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "film_fmm: error: %s\n", e.what());
     return 2;

@@ -309,6 +309,80 @@ TEST_CASE("fast_marching: early exit freezes the query cells with their final va
   }
 }
 
+TEST_CASE("fast_marching: untidy early exit and cap stop the full untidy march, bit for bit", "[fmm]") {
+  // The untidy queue's march is deterministic; stopping at the queries or at the cap must leave
+  // every frozen cell with exactly the full solve's value (the fast path, skfmm_rule = false).
+  const auto seed = film::testing::test_seed(123);
+  INFO("seed " << seed);
+  std::mt19937 g(static_cast<std::mt19937::result_type>(seed));
+  for (int trial = 0; trial < 8; ++trial) {
+    grid gr = random_grid(g, 70, 60, 0.1 * (trial % 3), 1 + trial % 4);
+    const std::vector<film::cell> qs{{35, 30}, {36, 30}, {35, 31}};
+    for (auto c : qs) gr.free[static_cast<std::size_t>(c.row * 60 + c.col)] = 1;
+    for (int order : {1, 2}) {
+      film::fmm_options opt;
+      opt.order = order;
+      opt.skfmm_rule = false;
+      film::fmm_result full, part, capped;
+      const auto a = solve<film::untidy_queue>(gr, opt, &full);
+      const auto b = solve<film::untidy_queue>(gr, opt, &part, qs);
+      opt.max_distance = 12.0;
+      const auto c = solve<film::untidy_queue>(gr, opt, &capped);
+      if (!std::isinf(a[35 * 60 + 30])) REQUIRE(part.status == film::fmm_status::queries_frozen);
+      std::size_t finite_b = 0, finite_c = 0;
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        if (!std::isinf(b[i])) {
+          ++finite_b;
+          REQUIRE(b[i] == a[i]);
+        }
+        if (!std::isinf(c[i])) {
+          ++finite_c;
+          REQUIRE(c[i] == a[i]);
+          REQUIRE(c[i] <= 12.0);
+        } else if (a[i] < 11.5) {
+          FAIL("cell " << i << " at " << a[i] << " < cap - 0.5 not frozen by the capped solve");
+        }
+      }
+      REQUIRE(finite_b == part.frozen);
+      REQUIRE(finite_c == capped.frozen);
+    }
+  }
+}
+
+TEMPLATE_TEST_CASE("fast_marching: counts add up for full, early-exit, capped and unblocked solves", "[fmm]",
+                   film::binary_heap_queue, film::untidy_queue) {
+  // frozen / unreached / blocked are computed without a final pass over the grid; check them
+  // against the output field: frozen = finite cells, blocked = mask zeros minus unblocked sources.
+  const auto seed = film::testing::test_seed(5);
+  INFO("seed " << seed);
+  std::mt19937 g(static_cast<std::mt19937::result_type>(seed));
+  for (int trial = 0; trial < 6; ++trial) {
+    grid gr = random_grid(g, 40, 50, 0.25, 2);
+    gr.free[0] = 0;  // a source on an obstacle (FILM's goal cells)
+    gr.sources.push_back({0, 0});
+    gr.sources.push_back(gr.sources.front());  // a duplicate source counts once
+    std::size_t zeros = 0;
+    for (auto v : gr.free) zeros += v == 0;
+    const std::vector<film::cell> qs{{20, 25}, {39, 49}};
+    for (bool unblock : {false, true})
+      for (int mode = 0; mode < 3; ++mode) {
+        film::fmm_options opt;
+        opt.order = 1 + trial % 2;
+        opt.skfmm_rule = TestType::exact;
+        opt.unblock_sources = unblock;
+        if (mode == 2) opt.max_distance = 9.0;
+        film::fmm_result res;
+        const auto d = solve<TestType>(gr, opt, &res, mode == 1 ? std::span<const film::cell>(qs) : std::span<const film::cell>{});
+        std::size_t finite = 0;
+        for (double v : d) finite += !std::isinf(v);
+        INFO("trial " << trial << " unblock " << unblock << " mode " << mode);
+        REQUIRE(res.frozen == finite);
+        REQUIRE(res.blocked == zeros - (unblock ? 1 : 0));
+        REQUIRE(res.frozen + res.unreached + res.blocked == gr.free.size());
+      }
+  }
+}
+
 TEST_CASE("fast_marching: FMM* heuristic freezes fewer cells and stays close at the query", "[fmm]") {
   const int n = 240;
   grid gr{n, n, std::vector<unsigned char>(n * n, 1), {{30, 200}}};

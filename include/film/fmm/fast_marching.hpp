@@ -269,9 +269,133 @@ inline void require_shape(const View& v, const char* name, std::size_t rows, std
 /// Setup and dispatch of a solve (befriended by the workspace). Internal.
 template <class Queue>
 struct fmm_core {
+  /// The untidy queue's march (sources, unit speed, textbook order-2 rule): the same scheme as
+  /// `fmm_marcher::march` with raw pointers, closed-form updates and no recomputation of a
+  /// neighbour whose upwind stencil did not change. Values are final in the same sense as
+  /// `march` with this queue (each cell freezes at most one bucket early).
+  template <int Order>
+  static fmm_status fast_march(fmm_marcher<Queue, Order, false>& m, std::size_t& frozen, std::size_t queries_left,
+                               double& max_value) noexcept {
+    auto& ws = m.ws;
+    auto q = ws.queue_.cursor();  // the queue's state in locals (registers), committed on return
+    struct commit_on_return {
+      Queue& queue;
+      decltype(q)& ring;
+      ~commit_on_return() { queue.commit(ring); }
+    } commit{ws.queue_, q};
+    std::uint8_t* FILM_RESTRICT st = ws.state_.data();
+    double* FILM_RESTRICT d = ws.dist_.data();
+    const std::uint8_t* FILM_RESTRICT qm = ws.query_.data();
+    const auto stride = static_cast<std::ptrdiff_t>(ws.stride_);
+    const std::ptrdiff_t offs[4] = {-stride, stride, -1, 1};
+    const std::int64_t drs[4] = {-1, 1, 0, 0};
+    const std::int64_t dcs[4] = {0, 0, -1, 1};
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    const double h = m.opt.dx;  // unit speed: one cell edge costs dx
+    const double two_h2 = 2.0 * h * h;
+    const double cap = m.opt.max_distance;
+    const bool heuristic = m.heuristic;
+    const auto fv = [st, d](std::ptrdiff_t i) noexcept { return st[i] == fmm_frozen ? d[i] : inf; };
+    // First order from the smaller frozen neighbour per axis (inf = none): the quadratic's root
+    // in closed form, or the one-axis value when the other axis is too far behind to be upwind.
+    const auto solve1 = [h, two_h2](double vx, double vy) noexcept {
+      const double lo = vx < vy ? vx : vy;
+      const double diff = (vx < vy ? vy : vx) - lo;
+      if (!(diff < h)) return lo + h;
+      return lo + 0.5 * (diff + std::sqrt(two_h2 - diff * diff));
+    };
+    const auto value_at = [&](std::ptrdiff_t n) noexcept {
+      if constexpr (Order == 1) {
+        return solve1(std::min(fv(n - stride), fv(n + stride)), std::min(fv(n - 1), fv(n + 1)));
+      } else {
+        // Per axis: t = v1 (weight 1) or, when the second upwind neighbour is frozen and not
+        // above v1, t = (4 v1 - v2) / 3 (weight 9/4); the quadratic is solved relative to the
+        // smaller t to avoid cancellation. No real root: first order, as in `update()`.
+        double v1[2], t[2], w[2];
+        const std::ptrdiff_t ax[2] = {stride, 1};
+        for (int k = 0; k < 2; ++k) {
+          const double a = fv(n - ax[k]), b = fv(n + ax[k]);
+          const std::ptrdiff_t side = a <= b ? -ax[k] : ax[k];
+          const double v2 = fv(n + 2 * side);
+          v1[k] = a <= b ? a : b;
+          const bool second = v1[k] < inf && v2 <= v1[k];
+          t[k] = second ? (4.0 * v1[k] - v2) * (1.0 / 3.0) : v1[k];
+          w[k] = v1[k] < inf ? (second ? 9.0 / 4.0 : 1.0) : 0.0;
+        }
+        const double lo = t[0] < t[1] ? t[0] : t[1];
+        if (w[0] == 0.0 || w[1] == 0.0)  // one axis: t + h / sqrt(w)
+          return lo + (w[0] + w[1] == 1.0 ? h : h * (2.0 / 3.0));
+        const double e0 = t[0] - lo, e1 = t[1] - lo;
+        const double wa = w[0] + w[1];
+        const double wb = w[0] * e0 + w[1] * e1;
+        const double wc = w[0] * e0 * e0 + w[1] * e1 * e1;
+        const double det = wb * wb - wa * (wc - h * h);
+        if (det > 0.0) return lo + (wb + std::sqrt(det)) / wa;
+        return solve1(v1[0], v1[1]);
+      }
+    };
+    const auto key = [&](double v, std::int64_t r, std::int64_t c) noexcept {
+      if (!heuristic) return v;
+      const std::int64_t dr = r < m.q_rmin ? m.q_rmin - r : (r > m.q_rmax ? r - m.q_rmax : 0);
+      const std::int64_t dc = c < m.q_cmin ? m.q_cmin - c : (c > m.q_cmax ? c - m.q_cmax : 0);
+      return v + m.h_scale * std::sqrt(static_cast<double>(dr * dr + dc * dc));
+    };
+    const auto lower = [&](std::ptrdiff_t n, std::int64_t r, std::int64_t c) noexcept {
+      const double dn = value_at(n);
+      if (dn < d[n]) {  // the untidy queue never raises a tentative value (see `relax`)
+        d[n] = dn;
+        q.update(static_cast<std::uint32_t>(n), key(dn, r, c));
+      }
+    };
+    while (!q.empty()) {
+      double k = 0.0;
+      const std::uint32_t p = q.pop(k);
+      const double vg = d[p];
+      if (vg > cap) {
+        st[p] = fmm_far;  // back out of the band; reported as +inf
+        return fmm_status::capped;
+      }
+      st[p] = fmm_frozen;
+      ++frozen;
+      if (vg > max_value) max_value = vg;
+      if (qm[p] != 0 && --queries_left == 0) return fmm_status::queries_frozen;
+      std::int64_t r = 0, c = 0;
+      if (heuristic) {
+        r = static_cast<std::int64_t>(p / ws.stride_) - static_cast<std::int64_t>(fmm_border);
+        c = static_cast<std::int64_t>(p % ws.stride_) - static_cast<std::int64_t>(fmm_border);
+      }
+      const auto pp = static_cast<std::ptrdiff_t>(p);
+      for (int dir = 0; dir < 4; ++dir) {
+        const std::ptrdiff_t off = offs[dir];
+        const std::ptrdiff_t n = pp + off;
+        const std::uint8_t sn = st[n];
+        if (sn == fmm_far) {
+          const double dn = value_at(n);
+          d[n] = dn;
+          st[n] = fmm_narrow;
+          q.push(static_cast<std::uint32_t>(n), key(dn, r + drs[dir], c + dcs[dir]));
+        } else if (sn == fmm_narrow) {
+          // p changes n's stencil only if it is now n's smaller neighbour on this axis.
+          const std::ptrdiff_t o = n + off;
+          if (st[o] == fmm_frozen && d[o] <= vg) continue;
+          lower(n, r + drs[dir], c + dcs[dir]);
+        } else if (Order == 2 && sn == fmm_frozen) {
+          // p is now the second upwind neighbour of the narrow cell two steps away, through n:
+          // it matters only if n is that cell's upwind neighbour and p is not above n.
+          const std::ptrdiff_t n2 = n + off;
+          if (st[n2] != fmm_narrow || vg > d[n]) continue;
+          const std::ptrdiff_t o = n2 + off;
+          if (st[o] == fmm_frozen && d[o] < d[n]) continue;
+          lower(n2, r + 2 * drs[dir], c + 2 * dcs[dir]);
+        }
+      }
+    }
+    return fmm_status::complete;
+  }
+
 template <int Order, bool Speed>
 static fmm_result run(const fmm_problem& pb, const fmm_options& opt, fmm_workspace<Queue>& ws, double min_speed,
-                   double max_speed) {
+                   double max_speed, std::size_t blocked) {
   const std::size_t rows = ws.rows_, cols = ws.cols_, stride = ws.stride_;
   fmm_marcher<Queue, Order, Speed> m{ws, opt, 1.0 / opt.dx / opt.dx, pb.phi.data != nullptr, opt.heuristic,
                                     opt.skfmm_rule};
@@ -287,6 +411,7 @@ static fmm_result run(const fmm_problem& pb, const fmm_options& opt, fmm_workspa
       if (st[p] == fmm_mask) {
         if (!opt.unblock_sources) continue;
         if constexpr (Speed) ws.inv_speed2_[p] = 1.0 / (max_speed * max_speed);
+        --blocked;  // now a traversable source
       }
       if (st[p] != fmm_frozen) ++frozen;
       st[p] = fmm_frozen;
@@ -399,26 +524,23 @@ static fmm_result run(const fmm_problem& pb, const fmm_options& opt, fmm_workspa
     }
     if (queries_left > 0 && already == queries_left) {
       res.status = fmm_status::queries_frozen;
+    } else if constexpr (!Queue::exact && !Speed && requires(Queue& qq) { qq.commit(qq.cursor()); }) {
+      res.status = pb.phi.data == nullptr && !opt.skfmm_rule
+                       ? fast_march<Order>(m, frozen, queries_left - already, max_value)
+                       : m.march(frozen, queries_left - already, max_value);
     } else {
       res.status = m.march(frozen, queries_left - already, max_value);
     }
     res.max_value = max_value;
   }
 
-  // Clear query marks, count, and leave the band consistent.
+  // Clear the query marks; the counts follow from the set-up pass and the march (no pass over
+  // the grid, so an early exit costs only the cells it touched plus the mask pass).
   for (const cell& c : pb.queries)
     ws.query_[ws.index(static_cast<std::size_t>(c.row), static_cast<std::size_t>(c.col))] = 0;
-  std::size_t blocked = 0, unreached = 0;
-  for (std::size_t r = 0; r < rows; ++r) {
-    const std::uint8_t* row = st + ws.index(r, 0);
-    for (std::size_t c = 0; c < cols; ++c) {
-      blocked += row[c] == fmm_mask;
-      unreached += row[c] == fmm_far || row[c] == fmm_narrow;
-    }
-  }
   res.frozen = frozen;
   res.blocked = blocked;
-  res.unreached = unreached;
+  res.unreached = rows * cols - blocked - frozen;
   return res;
 }
 
@@ -457,13 +579,20 @@ static fmm_result solve(const fmm_problem& problem, const fmm_options& options, 
     min_speed = std::numeric_limits<double>::infinity();
     max_speed = 0.0;
   }
+  std::size_t blocked = 0;
   for (std::size_t r = 0; r < rows; ++r) {
     std::uint8_t* FILM_RESTRICT srow = st + ws.index(r, 0);
     if (problem.traversable.data != nullptr) {
-      const std::uint8_t* m = problem.traversable.data + static_cast<std::ptrdiff_t>(r) * problem.traversable.strides[0];
+      const std::uint8_t* FILM_RESTRICT m =
+          problem.traversable.data + static_cast<std::ptrdiff_t>(r) * problem.traversable.strides[0];
       const std::ptrdiff_t ms = problem.traversable.strides[1];
-      for (std::size_t c = 0; c < cols; ++c)
-        srow[c] = m[static_cast<std::ptrdiff_t>(c) * ms] != 0 ? detail::fmm_far : detail::fmm_mask;
+      static_assert(detail::fmm_far == 0 && detail::fmm_mask == 3, "the branch-free mask pass below");
+      if (ms == 1) {  // contiguous rows: a vectorisable pass
+        for (std::size_t c = 0; c < cols; ++c) srow[c] = static_cast<std::uint8_t>((m[c] == 0) * 3);
+      } else {
+        for (std::size_t c = 0; c < cols; ++c)
+          srow[c] = m[static_cast<std::ptrdiff_t>(c) * ms] != 0 ? detail::fmm_far : detail::fmm_mask;
+      }
     } else {
       for (std::size_t c = 0; c < cols; ++c) srow[c] = detail::fmm_far;
     }
@@ -486,6 +615,9 @@ static fmm_result solve(const fmm_problem& problem, const fmm_options& options, 
         }
       }
     }
+    std::uint32_t row_blocked = 0;
+    for (std::size_t c = 0; c < cols; ++c) row_blocked += srow[c] == detail::fmm_mask;
+    blocked += row_blocked;
     if (problem.phi.data != nullptr)
       for (std::size_t c = 0; c < cols; ++c)
         if (std::isnan(problem.phi(r, c)))
@@ -495,11 +627,11 @@ static fmm_result solve(const fmm_problem& problem, const fmm_options& options, 
 
   fmm_result res;
   if (options.order == 1)
-    res = speed ? run<1, true>(problem, options, ws, min_speed, max_speed)
-                : run<1, false>(problem, options, ws, min_speed, max_speed);
+    res = speed ? run<1, true>(problem, options, ws, min_speed, max_speed, blocked)
+                : run<1, false>(problem, options, ws, min_speed, max_speed, blocked);
   else
-    res = speed ? run<2, true>(problem, options, ws, min_speed, max_speed)
-                : run<2, false>(problem, options, ws, min_speed, max_speed);
+    res = speed ? run<2, true>(problem, options, ws, min_speed, max_speed, blocked)
+                : run<2, false>(problem, options, ws, min_speed, max_speed, blocked);
 
   if (out.data != nullptr) {
     constexpr double inf = std::numeric_limits<double>::infinity();
@@ -507,10 +639,14 @@ static fmm_result solve(const fmm_problem& problem, const fmm_options& options, 
       const std::size_t p0 = ws.index(r, 0);
       const std::uint8_t* srow = st + p0;
       const double* drow = ws.dist_.data() + p0;
-      double* o = out.data + static_cast<std::ptrdiff_t>(r) * out.strides[0];
+      double* FILM_RESTRICT o = out.data + static_cast<std::ptrdiff_t>(r) * out.strides[0];
       const std::ptrdiff_t os = out.strides[1];
-      for (std::size_t c = 0; c < cols; ++c)
-        o[static_cast<std::ptrdiff_t>(c) * os] = srow[c] == detail::fmm_frozen ? drow[c] : inf;
+      if (os == 1) {  // contiguous rows: a vectorisable pass
+        for (std::size_t c = 0; c < cols; ++c) o[c] = srow[c] == detail::fmm_frozen ? drow[c] : inf;
+      } else {
+        for (std::size_t c = 0; c < cols; ++c)
+          o[static_cast<std::ptrdiff_t>(c) * os] = srow[c] == detail::fmm_frozen ? drow[c] : inf;
+      }
     }
   }
   return res;

@@ -148,6 +148,76 @@ class basic_untidy_queue {
     current_ = 0;
     size_ = 0;
   }
+  /// "No cell" in the bucket lists.
+  static constexpr std::uint32_t nil = std::numeric_limits<std::uint32_t>::max();
+
+  /// The queue's state as raw pointers and scalars, for a marching loop that keeps it in
+  /// registers (`detail::fmm_core::fast_march`): take it with `cursor()`, use it instead of the
+  /// queue, give it back with `commit()`. The member functions below work through it too.
+  struct ring {
+    std::uint32_t* head;
+    std::uint32_t* next;
+    std::uint32_t* prev;
+    std::uint64_t* bucket;
+    std::uint64_t mask;
+    double inv_width;
+    std::uint64_t current;
+    std::size_t size;
+
+    [[nodiscard]] bool empty() const noexcept { return size == 0; }
+    void push(std::uint32_t cell, double key) noexcept {
+      link(cell, bucket_of(key));
+      ++size;
+    }
+    void update(std::uint32_t cell, double key) noexcept {
+      const std::uint64_t b = bucket_of(key);
+      if (b == bucket[cell]) return;
+      unlink(cell);
+      link(cell, b);
+    }
+    std::uint32_t pop(double& key) noexcept {
+      while (head[current & mask] == nil) ++current;
+      const std::uint32_t c = head[current & mask];
+      unlink(c);
+      --size;
+      key = static_cast<double>(current) / inv_width;
+      return c;
+    }
+    [[nodiscard]] std::uint64_t bucket_of(double key) const noexcept {
+      const double q = key * inv_width;
+      const std::uint64_t last = current + mask - 1;  // keep one slot free behind current
+      if (!(q < static_cast<double>(last))) return last;
+      const auto b = static_cast<std::uint64_t>(q);
+      return b < current ? current : b;
+    }
+    void link(std::uint32_t cell, std::uint64_t b) noexcept {
+      std::uint32_t& h = head[b & mask];
+      next[cell] = h;
+      prev[cell] = nil;
+      if (h != nil) prev[h] = cell;
+      h = cell;
+      bucket[cell] = b;
+    }
+    void unlink(std::uint32_t cell) noexcept {
+      const std::uint32_t n = next[cell];
+      const std::uint32_t p = prev[cell];
+      if (p != nil)
+        next[p] = n;
+      else
+        head[bucket[cell] & mask] = n;
+      if (n != nil) prev[n] = p;
+    }
+  };
+  /// The queue's state for a marching loop; valid until the next `reset` or member call.
+  [[nodiscard]] ring cursor() noexcept {
+    return {head_.data(), next_.data(), prev_.data(), bucket_.data(), mask_, inv_width_, current_, size_};
+  }
+  /// Takes back the state of a cursor obtained from `cursor()`.
+  void commit(const ring& r) noexcept {
+    current_ = r.current;
+    size_ = r.size;
+  }
+
   /// True when no cell is queued.
   [[nodiscard]] bool empty() const noexcept { return size_ == 0; }
   /// Number of queued cells.
@@ -155,60 +225,30 @@ class basic_untidy_queue {
 
   /// Queues `cell` (not already queued) with `key` (>= 0).
   void push(std::uint32_t cell, double key) noexcept {
-    link(cell, bucket_of(key));
-    ++size_;
+    ring r = cursor();
+    r.push(cell, key);
+    commit(r);
   }
   /// Moves the queued `cell` to the bucket of `key`.
   void update(std::uint32_t cell, double key) noexcept {
-    const std::uint64_t b = bucket_of(key);
-    if (b == bucket_[cell]) return;
-    unlink(cell);
-    link(cell, b);
+    ring r = cursor();
+    r.update(cell, key);
   }
   /// Removes some cell of the lowest non-empty bucket; `key` gets the bucket's lower edge.
   /// @pre !empty().
   std::uint32_t pop(double& key) noexcept {
-    while (head_[current_ & mask_] == nil) ++current_;
-    const std::uint32_t c = head_[current_ & mask_];
-    unlink(c);
-    --size_;
-    key = static_cast<double>(current_) / inv_width_;
+    ring r = cursor();
+    const std::uint32_t c = r.pop(key);
+    commit(r);
     return c;
   }
 
  private:
-  static constexpr std::uint32_t nil = std::numeric_limits<std::uint32_t>::max();
-
-  [[nodiscard]] std::uint64_t bucket_of(double key) const noexcept {
-    const double q = key * inv_width_;
-    const std::uint64_t last = current_ + mask_ - 1;  // keep one slot free behind current_
-    if (!(q < static_cast<double>(last))) return last;
-    const auto b = static_cast<std::uint64_t>(q);
-    return b < current_ ? current_ : b;
-  }
-  void link(std::uint32_t cell, std::uint64_t b) noexcept {
-    std::uint32_t& h = head_[b & mask_];
-    next_[cell] = h;
-    prev_[cell] = nil;
-    if (h != nil) prev_[h] = cell;
-    h = cell;
-    bucket_[cell] = b;
-  }
-  void unlink(std::uint32_t cell) noexcept {
-    const std::uint32_t n = next_[cell];
-    const std::uint32_t p = prev_[cell];
-    if (p != nil)
-      next_[p] = n;
-    else
-      head_[bucket_[cell] & mask_] = n;
-    if (n != nil) prev_[n] = p;
-  }
-
   std::vector<std::uint32_t> head_;
   std::vector<std::uint32_t> next_;
   std::vector<std::uint32_t> prev_;
   std::vector<std::uint64_t> bucket_;
-  std::size_t mask_ = 0;
+  std::uint64_t mask_ = 0;
   double inv_width_ = 1.0;
   std::uint64_t current_ = 0;
   std::size_t size_ = 0;
