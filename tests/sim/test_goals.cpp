@@ -5,7 +5,6 @@
 #include "support/film_catch.hpp"
 #include "test_scenes.hpp"
 
-using Catch::Matchers::WithinAbs;
 namespace sim = film::sim;
 using film::alfred_class;
 using film::task_type;
@@ -123,24 +122,4 @@ TEST_CASE("sim goals: pick_and_place_with_movable_recep, nested containment coun
   CHECK(sim::goal_conditions(s, always) == sim::goal_status{3, 3});
   at(s, k.apple).parent = k.table;
   CHECK(sim::goal_conditions(s, always) == sim::goal_status{1, 3});
-}
-
-TEST_CASE("sim goals: episode metrics and the micro-averaged table", "[sim][goals][metrics]") {
-  const sim::episode_metrics a{task_type::pick_and_place_simple, 1, 1, 20, 40};
-  CHECK(a.success());
-  CHECK_THAT(a.s_spl(), WithinAbs(0.5, 1e-12));
-  CHECK_THAT(a.plw_s(), WithinAbs(10.0, 1e-12));
-  const sim::episode_metrics b{task_type::pick_heat_then_place_in_recep, 1, 3, 30, 15};
-  CHECK_FALSE(b.success());
-  CHECK_THAT(b.pc_spl(), WithinAbs(1.0 / 3.0, 1e-12));
-  CHECK_THAT(b.plw_pc(), WithinAbs(10.0, 1e-12));
-  sim::metrics_table t;
-  t.add(a);
-  t.add(b);
-  CHECK_THAT(t.all.sr(), WithinAbs(0.5, 1e-12));
-  CHECK_THAT(t.all.gc(), WithinAbs(2.0 / 4.0, 1e-12));  // micro: (1 + 1) / (1 + 3)
-  CHECK_THAT(t.all.plw_sr(), WithinAbs(10.0 / 50.0, 1e-12));
-  CHECK_THAT(t.all.plw_gc(), WithinAbs((10.0 + 10.0) / 50.0, 1e-12));
-  CHECK(t.by_type[static_cast<std::size_t>(task_type::pick_heat_then_place_in_recep)].episodes == 1);
-  CHECK_THAT(t.by_type[static_cast<std::size_t>(task_type::pick_heat_then_place_in_recep)].gc(), WithinAbs(1.0 / 3.0, 1e-12));
 }

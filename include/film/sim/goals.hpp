@@ -9,7 +9,6 @@
 #pragma once
 
 #include <algorithm>
-#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -160,70 +159,6 @@ template <class Visible>
   }
   return st;
 }
-
-/// Per-episode metric inputs and terms (FILM_SPEC §6.6, `alfred models/eval/eval_task.py`).
-struct episode_metrics {
-  task_type type = task_type::pick_and_place_simple;  ///< the task type (for per-type tables)
-  std::size_t satisfied = 0;      ///< goal conditions met at the end
-  std::size_t total = 1;          ///< goal conditions of the task
-  std::size_t expert_length = 0;  ///< L* = len(plan.low_actions)
-  std::size_t steps = 0;          ///< T = the agent's steps
-
-  /// Success ⇔ satisfied == total.
-  [[nodiscard]] bool success() const noexcept { return total > 0 && satisfied == total; }
-  /// gc = satisfied / total.
-  [[nodiscard]] double gc() const noexcept { return total == 0 ? 0.0 : static_cast<double>(satisfied) / static_cast<double>(total); }
-  /// min(1, L*/T) (1 when T = 0).
-  [[nodiscard]] double path_weight() const noexcept {
-    return steps == 0 ? 1.0 : std::min(1.0, static_cast<double>(expert_length) / static_cast<double>(steps));
-  }
-  /// s_spl = success · min(1, L*/T).
-  [[nodiscard]] double s_spl() const noexcept { return success() ? path_weight() : 0.0; }
-  /// pc_spl = gc · min(1, L*/T).
-  [[nodiscard]] double pc_spl() const noexcept { return gc() * path_weight(); }
-  /// plw_s = s_spl · L*.
-  [[nodiscard]] double plw_s() const noexcept { return s_spl() * static_cast<double>(expert_length); }
-  /// plw_pc = pc_spl · L*.
-  [[nodiscard]] double plw_pc() const noexcept { return pc_spl() * static_cast<double>(expert_length); }
-};
-
-/// Aggregate ALFRED metrics over episodes (FILM_SPEC §6.6): SR = #successes / #episodes;
-/// GC = Σ satisfied / Σ total (micro-average); PLW-SR = Σ plw_s / Σ L*; PLW-GC = Σ plw_pc / Σ L*.
-struct metrics_summary {
-  std::size_t episodes = 0;      ///< number of episodes
-  std::size_t successes = 0;     ///< successful episodes
-  std::size_t satisfied = 0;     ///< Σ satisfied
-  std::size_t total = 0;         ///< Σ total
-  double plw_s = 0.0;            ///< Σ plw_s
-  double plw_pc = 0.0;           ///< Σ plw_pc
-  double expert_length = 0.0;    ///< Σ L*
-
-  /// Adds one episode.
-  void add(const episode_metrics& e) noexcept {
-    ++episodes;
-    successes += e.success();
-    satisfied += e.satisfied;
-    total += e.total;
-    plw_s += e.plw_s();
-    plw_pc += e.plw_pc();
-    expert_length += static_cast<double>(e.expert_length);
-  }
-  [[nodiscard]] double sr() const noexcept { return episodes == 0 ? 0.0 : static_cast<double>(successes) / static_cast<double>(episodes); }  ///< SR
-  [[nodiscard]] double gc() const noexcept { return total == 0 ? 0.0 : static_cast<double>(satisfied) / static_cast<double>(total); }  ///< GC
-  [[nodiscard]] double plw_sr() const noexcept { return expert_length == 0.0 ? 0.0 : plw_s / expert_length; }  ///< PLW-SR
-  [[nodiscard]] double plw_gc() const noexcept { return expert_length == 0.0 ? 0.0 : plw_pc / expert_length; }  ///< PLW-GC
-};
-
-/// Metrics overall and per task type.
-struct metrics_table {
-  metrics_summary all;                                 ///< every episode
-  std::array<metrics_summary, task_type_count> by_type;  ///< indexed by task_type
-  /// Adds one episode to `all` and to its type's row.
-  void add(const episode_metrics& e) noexcept {
-    all.add(e);
-    by_type[static_cast<std::size_t>(e.type)].add(e);
-  }
-};
 
 }  // namespace sim
 
