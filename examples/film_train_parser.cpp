@@ -29,6 +29,10 @@ int main(int argc, char** argv) {
   app.add_option("--l2", opt.l2, "L2 penalty")->capture_default_str();
   app.add_option("--min-count", opt.min_feature_count, "minimum sentences per feature")->capture_default_str();
   app.add_option("--prune", opt.prune_threshold, "drop |weight| below this after centring")->capture_default_str();
+  app.add_option("--tuple-prior", opt.tuple_prior_weight, "weight of the log tuple prior in decoding (0: off)")->capture_default_str();
+  app.add_option("--tuple-smoothing", opt.tuple_prior_smoothing, "pseudo-count per valid tuple")->capture_default_str();
+  app.add_flag("--tuple-pmi", opt.tuple_prior_pmi, "use the tuple's PMI instead of its log probability");
+  app.add_option("--joint-weight", opt.joint_weight, "weight of the joint (whole-tuple) log-loss")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     const auto data = film::read_alfred_goals(train_path);

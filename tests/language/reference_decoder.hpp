@@ -1,5 +1,6 @@
 // Slow, obviously correct joint decoder: every combination of labels of every field, filtered by
-// film::check_instruction(), scored with the per-field log-probabilities of the parser.
+// film::check_instruction(), scored with the per-field log-probabilities of the parser plus its
+// tuple-prior term.
 #pragma once
 
 #include <cmath>
@@ -36,7 +37,7 @@ inline parsed_instruction reference_decode(const statistical_parser& p, std::str
               if (check_instruction(x) != instruction_error::ok) continue;
               const float* b = ws.scores.data() + static_cast<std::size_t>(L(0)[t]) * g;
               const double v = double(b[off[0] + t]) + b[off[1] + o] + b[off[2] + pa] + b[off[3] + m] + b[off[4] + tg] +
-                               b[off[5] + s];
+                               b[off[5] + s] + double(p.tuple_prior_term(x).value());  // throws if the decoder skips x
               all.push_back(v);
               if (v > best_score) {
                 best_score = v;

@@ -4,6 +4,7 @@
 // figures, docs/language.md).
 #include <film/language/parser.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <string>
@@ -56,6 +57,27 @@ std::vector<film::labelled_goal> small_training_set() {
   return d;
 }
 
+// Options for the tiny synthetic set: every feature and lexicon n-gram kept.
+film::parser_training_options small_options(int epochs) {
+  film::parser_training_options opt;
+  opt.min_feature_count = 1;
+  opt.min_lexicon_count = 1;
+  opt.epochs = epochs;
+  return opt;
+}
+
+// Number of sentences of `data` parsed exactly as their gold instruction.
+std::size_t fitted(const film::statistical_parser& p, const std::vector<film::labelled_goal>& data) {
+  film::parser_workspace ws;
+  std::size_t right = 0;
+  for (const auto& g : data) {
+    auto r = p.parse(g.text, ws);
+    r.confidence = 1.0;
+    right += r == g.gold ? 1 : 0;
+  }
+  return right;
+}
+
 }  // namespace
 
 TEST_CASE("parser: FILM's instruction key lower-cases and strips ASCII punctuation", "[language][parser]") {
@@ -79,14 +101,75 @@ TEST_CASE("parser: training is deterministic for a seed and the model file round
   CHECK(c.serialize() == text);
   film::parser_workspace w1, w2;
   for (const auto& g : data) CHECK(a.parse(g.text, w1) == c.parse(g.text, w2));
-  // It learnt the training set.
-  std::size_t right = 0;
-  for (const auto& g : data) {
-    auto p = a.parse(g.text, w1);
-    p.confidence = 1.0;
-    right += p == g.gold ? 1 : 0;
-  }
-  CHECK(right == data.size());
+  CHECK(fitted(a, data) == data.size());  // it learnt the training set
+}
+
+TEST_CASE("parser: the tuple prior is the smoothed log frequency of the training tuples", "[language][parser]") {
+  const auto data = small_training_set();  // 8 tuples, 4 sentences each
+  auto opt = small_options(2);
+  opt.tuple_prior_weight = 0.5;
+  opt.tuple_prior_smoothing = 0.25;
+  const auto p = film::train_parser(data, opt);
+  const double v = static_cast<double>(p.valid_tuple_count());
+  REQUIRE(v > 8);
+  const double total = 32 + 0.25 * v;
+  const auto seen = p.tuple_prior_term(data[0].gold);
+  REQUIRE(seen.has_value());
+  CHECK(p.tuple_count(data[0].gold) == 4);
+  CHECK_THAT(*seen, Catch::Matchers::WithinAbs(0.5 * std::log(4.25 / total), 1e-5));
+  film::parsed_instruction unseen = data[0].gold;  // simple, Apple, Fridge -> simple, Mug, Fridge
+  unseen.object_target = film::alfred_class("Mug");
+  REQUIRE(film::is_valid(unseen));
+  CHECK(p.tuple_count(unseen) == 0);
+  CHECK_THAT(p.tuple_prior_term(unseen).value(), Catch::Matchers::WithinAbs(0.5 * std::log(0.25 / total), 1e-5));
+  film::parsed_instruction invalid = data[0].gold;
+  invalid.toggle_target = film::alfred_class("DeskLamp");
+  CHECK_FALSE(p.tuple_prior_term(invalid).has_value());
+  // The counts survive the file; weight 0 switches the prior off.
+  const auto q = film::statistical_parser::deserialize(p.serialize(), "memory");
+  CHECK(q.tuple_count(data[0].gold) == 4);
+  CHECK(q.tuple_prior_term(unseen).value() == p.tuple_prior_term(unseen).value());
+  opt.tuple_prior_weight = 0;
+  CHECK(film::train_parser(data, opt).tuple_prior_term(data[0].gold).value() == 0.0f);
+  opt.tuple_prior_smoothing = 0;
+  CHECK_THROWS_AS(film::train_parser(data, opt), std::invalid_argument);
+}
+
+TEST_CASE("parser: the joint loss trains a parser that fits the training set", "[language][parser]") {
+  const auto data = small_training_set();
+  auto opt = small_options(5);
+  opt.joint_weight = 1.0;
+  const auto a = film::train_parser(data, opt);
+  CHECK(a.serialize() == film::train_parser(data, opt).serialize());
+  CHECK(fitted(a, data) == data.size());
+  opt.type_conjoined = true;
+  CHECK_THROWS_AS(film::train_parser(data, opt), std::invalid_argument);
+}
+
+TEST_CASE("parser: plural nouns share the features of their singular", "[language][parser]") {
+  const auto stem = [](std::string_view w) {
+    std::string_view suffix;
+    const std::string_view head = film::detail::singular_stem(w, suffix);
+    return std::string(head) + std::string(suffix);
+  };
+  CHECK(stem("cups") == "cup");
+  CHECK(stem("knives") == "knife");
+  CHECK(stem("shelves") == "shelf");
+  CHECK(stem("boxes") == "box");
+  CHECK(stem("potatoes") == "potato");
+  CHECK(stem("batteries") == "battery");
+  CHECK(stem("watches") == "watch");
+  CHECK(stem("glass") == "glass");
+  CHECK(stem("this") == "this");
+  CHECK(stem("bus") == "bus");
+  CHECK(stem("cds") == "cds");  // shorter than 4 letters + s: kept
+  std::vector<std::string_view> words{"two", "knives", "on", "shelves"}, stems;
+  std::string buffer;
+  film::detail::stem_words(words, buffer, stems);
+  REQUIRE(stems.size() == 4);
+  CHECK(stems[0] == "two");
+  CHECK(stems[1] == "knife");
+  CHECK(stems[3] == "shelf");
 }
 
 TEST_CASE("parser: malformed model files name the source and the line", "[language][parser]") {
@@ -182,12 +265,12 @@ TEST_CASE("parser: accuracy on ALFRED valid_seen", "[language][parser][data]") {
                            << "%, sliced " << 100 * ev.accuracy(F::sliced) << "%, all fields "
                            << 100 * ev.all_fields_accuracy() << "%");
   CHECK(ev.invalid == 0);
-  // Measured with the shipped model: type 93.66, object 90.37, parent 90.98, mrecep 95.73, sliced 98.05,
-  // all fields 77.20 (docs/language.md). Thresholds 2-3 points under.
-  CHECK(ev.accuracy(F::type) >= 0.91);
-  CHECK(ev.accuracy(F::object) >= 0.87);
-  CHECK(ev.accuracy(F::parent) >= 0.88);
-  CHECK(ev.accuracy(F::mrecep) >= 0.93);
+  // Measured with the shipped model: type 94.02, object 90.61, parent 91.46, mrecep 96.22, sliced 98.05,
+  // all fields 78.54 (docs/language.md). Thresholds about 2 points under.
+  CHECK(ev.accuracy(F::type) >= 0.92);
+  CHECK(ev.accuracy(F::object) >= 0.88);
+  CHECK(ev.accuracy(F::parent) >= 0.89);
+  CHECK(ev.accuracy(F::mrecep) >= 0.94);
   CHECK(ev.accuracy(F::sliced) >= 0.96);
-  CHECK(ev.all_fields_accuracy() >= 0.74);
+  CHECK(ev.all_fields_accuracy() >= 0.76);
 }

@@ -21,6 +21,7 @@
 #include <fstream>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <span>
 #include <sstream>
 #include <stdexcept>
@@ -63,7 +64,7 @@ struct labelled_goal {
 struct parser_training_options {
   std::uint64_t seed = 1;               ///< shuffling seed; training is deterministic for a seed
   int epochs = 12;                      ///< passes over the data
-  double learning_rate = 0.1;           ///< AdaGrad step size
+  double learning_rate = 0.05;          ///< AdaGrad step size
   double l2 = 1e-3;                     ///< L2 penalty applied to the weights of active features
   std::size_t min_feature_count = 3;    ///< features seen in fewer training sentences are dropped
   double prune_threshold = 0.1;         ///< after per-feature median centring, smaller weights are dropped
@@ -71,12 +72,25 @@ struct parser_training_options {
   double min_lexicon_precision = 0.3;   ///< lexicon: minimum P(class in parameters | n-gram)
   double min_lexicon_lift = 3.0;        ///< lexicon: minimum P(class | n-gram) / P(class)
   bool type_conjoined = false;          ///< argument fields also use features conjoined with the task type
+  /// Weight λ of the tuple prior: decoding adds λ·log P(tuple), P estimated from the training
+  /// sentences' (type, object, parent, mrecep, toggle, sliced) tuples with `tuple_prior_smoothing`
+  /// pseudo-sentences per valid tuple. 0 disables it.
+  double tuple_prior_weight = 0.25;
+  double tuple_prior_smoothing = 0.1;   ///< pseudo-count added to every valid tuple (> 0)
+  /// When true the prior term is the pointwise mutual information log P(tuple) − Σ_f log P(field
+  /// value) (the interaction the per-field models cannot express) instead of log P(tuple).
+  bool tuple_prior_pmi = false;
+  /// Weight of the joint loss (log-loss of the gold tuple among all valid tuples under the decoder's
+  /// scores) added to the per-field log-losses; 0 trains the fields independently.
+  double joint_weight = 0.0;
 };
 
 /// Caller-owned scratch space of statistical_parser::parse() (reused: no allocation in steady state).
 struct parser_workspace {
   std::string key;                        ///< normalised sentence
   std::vector<std::string_view> words;    ///< its words
+  std::string stem_text;                  ///< storage of `stems`
+  std::vector<std::string_view> stems;    ///< the words' singular stems (detail::singular_stem)
   std::vector<std::uint64_t> features;    ///< hashed features
   std::vector<float> scores;              ///< task_type_count blocks of per-class log-probabilities
   std::vector<std::uint64_t> conjoined;   ///< type-conjoined features of one type
@@ -90,6 +104,18 @@ namespace detail {
   return static_cast<std::int32_t>(std::clamp(q, -1e9, 1e9));
 }
 [[nodiscard]] inline float dequantize_weight(std::int32_t q) noexcept { return static_cast<float>(q) / 100.0f; }
+// The value of field f in a gold instruction (parent alias applied).
+[[nodiscard]] inline std::int32_t field_value(const parsed_instruction& g, parser_field f) noexcept {
+  switch (f) {
+    case parser_field::type: return static_cast<std::int32_t>(g.type);
+    case parser_field::object: return g.object_target;
+    case parser_field::parent: return film_parent_alias(g.parent_target);
+    case parser_field::mrecep: return g.mrecep_target;
+    case parser_field::toggle: return g.toggle_target;
+    case parser_field::sliced: return g.object_sliced ? 1 : 0;
+  }
+  return 0;
+}
 }  // namespace detail
 
 class statistical_parser;
@@ -138,13 +164,18 @@ class statistical_parser {
   void field_log_probabilities(std::string_view goal, parser_workspace& ws) const {
     ws.key = film_instruction_key(goal);
     detail::split_words(ws.key, ws.words);
+    detail::stem_words(ws.words, ws.stem_text, ws.stems);
     ws.features.clear();
     detail::sentence_features(ws.words, ws.features);
+    detail::stem_features(ws.words, ws.stems, ws.features);
+    // Each feature counts once, as in training.
+    std::sort(ws.features.begin(), ws.features.end());
+    ws.features.erase(std::unique(ws.features.begin(), ws.features.end()), ws.features.end());
     const std::size_t g = offset_.back();
     ws.scores.assign(g * task_type_count, 0.0f);
     accumulate(ws.features, ws.scores.data());
     for (std::size_t t = 1; t < task_type_count; ++t) std::copy_n(ws.scores.data(), g, ws.scores.data() + t * g);
-    detail::find_candidates(ws.words, lexicon_, ws.candidates);
+    detail::find_candidates(ws.stems, lexicon_, ws.candidates);
     for (std::size_t t = 0; t < task_type_count; ++t) {
       detail::conjoin(ws.features, t, ws.conjoined);
       float* block = ws.scores.data() + t * g;
@@ -154,12 +185,27 @@ class statistical_parser {
     }
   }
 
+  /// The tuple-prior term the decoder adds to the score of instruction `x`: λ·log P(x) (or λ·PMI,
+  /// parser_training_options), P the smoothed frequency of x's tuple among the training sentences.
+  /// Returns nullopt when `x` is not one of the valid tuples the decoder considers.
+  [[nodiscard]] std::optional<float> tuple_prior_term(const parsed_instruction& x) const {
+    const std::size_t i = tuple_index(x);
+    if (i == valid_tuple_count()) return std::nullopt;
+    return tuple_bonus_[i];
+  }
+
+  /// Number of training sentences whose gold tuple is `x` (0 when none or not a valid tuple).
+  [[nodiscard]] std::size_t tuple_count(const parsed_instruction& x) const {
+    const std::size_t i = tuple_index(x);
+    return i < tuple_count_.size() ? tuple_count_[i] : 0;
+  }
+
   /// Number of labels over all fields (the size of one score block).
   [[nodiscard]] std::size_t class_count() const noexcept { return offset_.back(); }
 
   /// The model as text (the format of save()).
   [[nodiscard]] std::string serialize() const {
-    std::string out = "film_statistical_parser 2\n";
+    std::string out = "film_statistical_parser 3\n";
     for (std::size_t f = 0; f < parser_field_count; ++f) {
       out += "labels ";
       out += to_string(static_cast<parser_field>(f));
@@ -203,6 +249,24 @@ class statistical_parser {
       out.append(buf, res.ptr);
       out += (i + 1) % detail::candidate_feature_count == 0 ? '\n' : ' ';
     }
+    std::size_t n_seen = 0;
+    for (const auto c : tuple_count_) n_seen += c > 0 ? 1 : 0;
+    out += "tuple_prior ";
+    auto res = std::to_chars(buf, buf + sizeof buf, prior_.weight);
+    out.append(buf, res.ptr);
+    out += ' ';
+    res = std::to_chars(buf, buf + sizeof buf, prior_.smoothing);
+    out.append(buf, res.ptr);
+    out += prior_.pmi ? " pmi " : " log ";
+    out += std::to_string(n_seen) + '\n';
+    for (std::size_t i = 0; i < tuple_count_.size(); ++i) {
+      if (tuple_count_[i] == 0) continue;
+      for (std::size_t f = 0; f < parser_field_count; ++f) {
+        out += label_name(static_cast<parser_field>(f), labels_[f][tuples_[f][i]]);
+        out += ' ';
+      }
+      out += std::to_string(tuple_count_[i]) + '\n';
+    }
     out += "end\n";
     return out;
   }
@@ -233,7 +297,7 @@ class statistical_parser {
     };
     std::vector<std::string_view> tok;
     detail::split_words(next_line(), tok);
-    if (tok.size() != 2 || tok[0] != "film_statistical_parser" || tok[1] != "2") fail("expected header 'film_statistical_parser 2'");
+    if (tok.size() != 2 || tok[0] != "film_statistical_parser" || tok[1] != "3") fail("expected header 'film_statistical_parser 3'");
     for (std::size_t f = 0; f < parser_field_count; ++f) {
       const auto field = static_cast<parser_field>(f);
       detail::split_words(next_line(), tok);
@@ -308,10 +372,38 @@ class statistical_parser {
       }
     }
     if (p.candidate_w_.size() != nc) fail("wrong number of candidate weights");
-    detail::split_words(next_line(), tok);
-    if (tok.size() != 1 || tok[0] != "end") fail("expected 'end'");
     p.build_class_index();
     p.build_tuples();
+    detail::split_words(next_line(), tok);
+    if (tok.size() != 5 || tok[0] != "tuple_prior" || (tok[3] != "log" && tok[3] != "pmi"))
+      fail("expected 'tuple_prior <weight> <smoothing> log|pmi <n>'");
+    {
+      const auto [pw, ew] = std::from_chars(tok[1].data(), tok[1].data() + tok[1].size(), p.prior_.weight);
+      const auto [ps, es] = std::from_chars(tok[2].data(), tok[2].data() + tok[2].size(), p.prior_.smoothing);
+      if (ew != std::errc{} || pw != tok[1].data() + tok[1].size() || !(p.prior_.weight >= 0)) fail("bad tuple prior weight");
+      if (es != std::errc{} || ps != tok[2].data() + tok[2].size() || !(p.prior_.smoothing > 0)) fail("bad tuple prior smoothing");
+    }
+    p.prior_.pmi = tok[3] == "pmi";
+    const std::size_t nt = parse_count(tok[4], fail);
+    p.tuple_count_.assign(p.valid_tuple_count(), 0);
+    for (std::size_t i = 0; i < nt; ++i) {
+      detail::split_words(next_line(), tok);
+      if (tok.size() != parser_field_count + 1) fail("tuple line is not '<type> <object> <parent> <mrecep> <toggle> <sliced> <count>'");
+      std::array<std::uint8_t, parser_field_count> idx{};
+      for (std::size_t f = 0; f < parser_field_count; ++f) {
+        const auto l = parse_label(static_cast<parser_field>(f), tok[f]);
+        const auto& L = p.labels_[f];
+        const auto it = l ? std::find(L.begin(), L.end(), *l) : L.end();
+        if (it == L.end()) fail(detail::concat("tuple: unknown ", to_string(static_cast<parser_field>(f)), " label '", tok[f], "'"));
+        idx[f] = static_cast<std::uint8_t>(it - L.begin());
+      }
+      const std::size_t ti = p.find_tuple(idx);
+      if (ti == p.valid_tuple_count()) fail("tuple is not a valid instruction");
+      p.tuple_count_[ti] = static_cast<std::uint32_t>(parse_count(tok[parser_field_count], fail));
+    }
+    p.build_tuple_bonus();
+    detail::split_words(next_line(), tok);
+    if (tok.size() != 1 || tok[0] != "end") fail("expected 'end'");
     return p;
   }
 
@@ -453,6 +545,51 @@ class statistical_parser {
     for (std::size_t ti = L[0].size(); ti <= task_type_count; ++ti) type_begin_[ti] = tuples_[0].size();
   }
 
+  // Index of the valid tuple of instruction x, or valid_tuple_count().
+  [[nodiscard]] std::size_t tuple_index(const parsed_instruction& x) const {
+    std::array<std::uint8_t, parser_field_count> idx{};
+    for (std::size_t f = 0; f < parser_field_count; ++f) {
+      const auto& L = labels_[f];
+      const auto it = std::find(L.begin(), L.end(), detail::field_value(x, static_cast<parser_field>(f)));
+      if (it == L.end()) return valid_tuple_count();
+      idx[f] = static_cast<std::uint8_t>(it - L.begin());
+    }
+    return find_tuple(idx);
+  }
+
+  // Index of the valid tuple with label indices `idx`, or valid_tuple_count() when there is none.
+  [[nodiscard]] std::size_t find_tuple(const std::array<std::uint8_t, parser_field_count>& idx) const noexcept {
+    const std::size_t ti = idx[0];
+    for (std::size_t i = type_begin_[ti]; i < type_begin_[ti + 1]; ++i) {
+      bool same = true;
+      for (std::size_t f = 1; f < parser_field_count && same; ++f) same = tuples_[f][i] == idx[f];
+      if (same) return i;
+    }
+    return valid_tuple_count();
+  }
+
+  // tuple_bonus_[i] = λ·log P(tuple i) (or λ·PMI), P smoothed over the valid tuples.
+  void build_tuple_bonus() {
+    const std::size_t n = valid_tuple_count();
+    tuple_bonus_.assign(n, 0.0f);
+    if (prior_.weight <= 0 || tuple_count_.size() != n) return;
+    const double a = prior_.smoothing;
+    double total = 0;
+    for (const auto c : tuple_count_) total += c + a;
+    std::array<std::vector<double>, parser_field_count> marginal;
+    if (prior_.pmi) {
+      for (std::size_t f = 0; f < parser_field_count; ++f) marginal[f].assign(labels_[f].size(), 0.0);
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t f = 0; f < parser_field_count; ++f) marginal[f][tuples_[f][i]] += (tuple_count_[i] + a) / total;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      double v = std::log((tuple_count_[i] + a) / total);
+      if (prior_.pmi)
+        for (std::size_t f = 0; f < parser_field_count; ++f) v -= std::log(marginal[f][tuples_[f][i]]);
+      tuple_bonus_[i] = static_cast<float>(prior_.weight * v);
+    }
+  }
+
   // Joint argmax over the valid tuples; confidence = softmax probability of the best one.
   [[nodiscard]] parsed_instruction decode(const std::vector<float>& s) const {
     const std::size_t n = tuples_[0].size();
@@ -467,6 +604,7 @@ class statistical_parser {
     const std::uint8_t* FILM_RESTRICT t3 = tuples_[3].data();
     const std::uint8_t* FILM_RESTRICT t4 = tuples_[4].data();
     const std::uint8_t* FILM_RESTRICT t5 = tuples_[5].data();
+    const float* FILM_RESTRICT bonus = tuple_bonus_.data();
     const std::size_t g = offset_.back();
     std::size_t best = 0;
     float best_score = -std::numeric_limits<float>::infinity();
@@ -481,7 +619,7 @@ class statistical_parser {
         const float* sg = b + offset_[4];
         const float* ss = b + offset_[5];
         for (std::size_t i = type_begin_[ti]; i < type_begin_[ti + 1]; ++i) {
-          const float v = st + so[t1[i]] + sp[t2[i]] + sm[t3[i]] + sg[t4[i]] + ss[t5[i]];
+          const float v = st + so[t1[i]] + sp[t2[i]] + sm[t3[i]] + sg[t4[i]] + ss[t5[i]] + bonus[i];
           if (pass == 0) {
             if (v > best_score) {
               best_score = v;
@@ -513,24 +651,15 @@ class statistical_parser {
   std::array<std::size_t, task_type_count + 1> type_begin_{};            // tuples of type index t: [begin[t], begin[t+1])
   std::vector<detail::lexicon_entry> lexicon_;                           // sorted
   std::vector<float> candidate_w_;                                       // [slot][type][candidate feature]
+  struct prior_options {
+    double weight = 0, smoothing = 1;
+    bool pmi = false;
+  } prior_;
+  std::vector<std::uint32_t> tuple_count_;                               // training sentences per valid tuple
+  std::vector<float> tuple_bonus_;                                       // prior term per valid tuple
   std::array<std::array<int, alfred_class_count>, parser_field_count> class_index_{};  // class id → label index or -1
   parser_workspace ws_;
 };
-
-namespace detail {
-// The value of field f in a gold instruction (parent alias applied).
-[[nodiscard]] inline statistical_parser::label field_value(const parsed_instruction& g, parser_field f) noexcept {
-  switch (f) {
-    case parser_field::type: return static_cast<statistical_parser::label>(g.type);
-    case parser_field::object: return g.object_target;
-    case parser_field::parent: return film_parent_alias(g.parent_target);
-    case parser_field::mrecep: return g.mrecep_target;
-    case parser_field::toggle: return g.toggle_target;
-    case parser_field::sliced: return g.object_sliced ? 1 : 0;
-  }
-  return 0;
-}
-}  // namespace detail
 
 /// Trains a statistical_parser on labelled goal sentences (e.g. ALFRED train annotations).
 /// Deterministic for a given `options.seed` and input order. Every gold instruction must be valid
@@ -542,6 +671,13 @@ inline statistical_parser train_parser(std::span<const labelled_goal> data, cons
   detail::require(options.epochs > 0, "film::train_parser(): epochs ", options.epochs, " must be > 0");
   detail::require(options.learning_rate > 0, "film::train_parser(): learning_rate ", options.learning_rate, " must be > 0");
   detail::require(options.l2 >= 0, "film::train_parser(): l2 ", options.l2, " must be >= 0");
+  detail::require(options.joint_weight >= 0, "film::train_parser(): joint_weight ", options.joint_weight, " must be >= 0");
+  detail::require(!(options.joint_weight > 0 && options.type_conjoined),
+                  "film::train_parser(): joint_weight > 0 needs type_conjoined = false");
+  detail::require(options.tuple_prior_weight >= 0, "film::train_parser(): tuple_prior_weight ", options.tuple_prior_weight,
+                  " must be >= 0");
+  detail::require(options.tuple_prior_smoothing > 0, "film::train_parser(): tuple_prior_smoothing ",
+                  options.tuple_prior_smoothing, " must be > 0");
   using label = statistical_parser::label;
   statistical_parser p;
   // Labels: every value seen in the data; all 7 types; none for the optional fields; sliced 0/1.
@@ -578,6 +714,8 @@ inline statistical_parser train_parser(std::span<const labelled_goal> data, cons
       ws.key = film_instruction_key(data[i].text);
       detail::split_words(ws.key, ws.words);
       detail::sentence_features(ws.words, raw[i]);
+      detail::stem_words(ws.words, ws.stem_text, ws.stems);
+      detail::stem_features(ws.words, ws.stems, raw[i]);
       std::sort(raw[i].begin(), raw[i].end());
       raw[i].erase(std::unique(raw[i].begin(), raw[i].end()), raw[i].end());
       if (options.type_conjoined) detail::conjoin(raw[i], static_cast<std::size_t>(data[i].gold.type), raw_conj[i]);
@@ -620,12 +758,13 @@ inline statistical_parser train_parser(std::span<const labelled_goal> data, cons
     for (const auto& d : data) {
       ws.key = film_instruction_key(d.text);
       detail::split_words(ws.key, ws.words);
+      detail::stem_words(ws.words, ws.stem_text, ws.stems);
+      const auto& st = ws.stems;
       ng.clear();
-      for (std::size_t i = 0; i < ws.words.size(); ++i) {
-        if (detail::is_context_marker(ws.words[i])) continue;
-        ng.push_back(detail::ngram_hash(ws.words[i]));
-        if (i + 1 < ws.words.size() && !detail::is_context_marker(ws.words[i + 1]))
-          ng.push_back(detail::ngram_hash(ws.words[i], ws.words[i + 1]));
+      for (std::size_t i = 0; i < st.size(); ++i) {
+        if (detail::is_context_marker(st[i])) continue;
+        ng.push_back(detail::ngram_hash(st[i]));
+        if (i + 1 < st.size() && !detail::is_context_marker(st[i + 1])) ng.push_back(detail::ngram_hash(st[i], st[i + 1]));
       }
       std::sort(ng.begin(), ng.end());
       ng.erase(std::unique(ng.begin(), ng.end()), ng.end());
@@ -672,12 +811,13 @@ inline statistical_parser train_parser(std::span<const labelled_goal> data, cons
     for (std::size_t i = 0; i < data.size(); ++i) {
       ws.key = film_instruction_key(data[i].text);
       detail::split_words(ws.key, ws.words);
-      detail::find_candidates(ws.words, p.lexicon_, cands[i]);
+      detail::stem_words(ws.words, ws.stem_text, ws.stems);
+      detail::find_candidates(ws.stems, p.lexicon_, cands[i]);
     }
   }
   const std::size_t n_cand_w = p.candidate_fields.size() * task_type_count * detail::candidate_feature_count;
   p.candidate_w_.assign(n_cand_w, 0.0f);
-  std::vector<float> cand_g2(n_cand_w, 0.0f), cand_grad(n_cand_w, 0.0f);
+  std::vector<float> cand_g2(n_cand_w, 0.0f);
 
   // Gold class index per example and field.
   std::vector<std::array<std::uint32_t, parser_field_count>> gold(data.size());
@@ -688,63 +828,115 @@ inline statistical_parser train_parser(std::span<const labelled_goal> data, cons
       gold[i][f] = static_cast<std::uint32_t>(std::find(L.begin(), L.end(), v) - L.begin());
     }
 
-  // One multinomial logistic regression per field, AdaGrad, shared shuffled order.
+  // Valid tuples and the tuple prior, counted from the gold tuples (used by the joint loss too).
+  p.build_tuples();
+  p.prior_ = {options.tuple_prior_weight, options.tuple_prior_smoothing, options.tuple_prior_pmi};
+  p.tuple_count_.assign(p.valid_tuple_count(), 0);
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    std::array<std::uint8_t, parser_field_count> idx{};
+    for (std::size_t f = 0; f < parser_field_count; ++f) idx[f] = static_cast<std::uint8_t>(gold[i][f]);
+    const std::size_t ti = p.find_tuple(idx);
+    if (ti < p.valid_tuple_count()) ++p.tuple_count_[ti];
+  }
+  p.build_tuple_bonus();
+
+  // The fields' logistic regressions, AdaGrad, shared shuffled order. Loss per sentence: the sum of
+  // the fields' log-losses (the argument fields scored in the gold type's block) plus joint_weight ×
+  // the log-loss of the gold tuple under the decoder's distribution over all valid tuples
+  // (score = Σ_f log p_f(y_f | type block) + prior term), whose gradient is the difference of the
+  // tuples' marginals and the fields' own probabilities.
   std::vector<float> w(n_features * n_classes, 0.0f), g2(n_features * n_classes, 0.0f);
   std::vector<std::size_t> order(data.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   rng gen(options.seed);
-  std::vector<double> prob(n_classes);
   const auto lr = static_cast<float>(options.learning_rate);
   const auto l2 = static_cast<float>(options.l2);
+  const auto beta = static_cast<float>(options.joint_weight);
+  const bool joint = options.joint_weight > 0;
+  const std::size_t g = n_classes, n_types = p.labels_[0].size();
+  std::vector<float> base(g), lp(g * n_types), pr(g * n_types), marg(g * n_types), grad_field(g), grad(g), tuple_score;
+  std::vector<double> type_prob(n_types);
+  // Block t: base scores + type-t candidate scores, then per-field log-softmax (lp) and softmax (pr).
+  const auto fill_block = [&](std::size_t ex, std::size_t t) {
+    float* l = lp.data() + t * g;
+    std::copy(base.begin(), base.end(), l);
+    p.add_candidate_scores(cands[ex], static_cast<std::size_t>(p.labels_[0][t]), l);
+    for (std::size_t f = 0; f < parser_field_count; ++f) statistical_parser::log_softmax(l + p.offset_[f], p.offset_[f + 1] - p.offset_[f]);
+    for (std::size_t k = 0; k < g; ++k) pr[t * g + k] = std::exp(l[k]);
+  };
+  const auto adagrad = [&](float& wi, float& gi, float grad0) {
+    const float gr = grad0 + l2 * wi;
+    gi += gr * gr;
+    wi -= lr * gr / std::sqrt(gi + 1e-8f);
+  };
   for (int epoch = 0; epoch < options.epochs; ++epoch) {
     for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[uniform_index(gen, i)]);
     for (const std::size_t ex : order) {
+      const std::size_t gt = gold[ex][0];
       for (std::size_t f = 0; f < parser_field_count; ++f) {
         const auto& fx = f == 0 ? feats[ex] : arg_feats[ex];
-        const std::size_t off = p.offset_[f], k = p.offset_[f + 1] - off;
-        double m = -std::numeric_limits<double>::infinity();
-        for (std::size_t c = 0; c < k; ++c) {
-          double s = 0;
-          for (const auto j : fx) s += w[j * n_classes + off + c];
-          prob[c] = s;
+        for (std::size_t k = p.offset_[f]; k < p.offset_[f + 1]; ++k) {
+          float s = 0;
+          for (const auto j : fx) s += w[j * n_classes + k];
+          base[k] = s;
         }
-        const std::size_t gold_t = static_cast<std::size_t>(data[ex].gold.type);
-        const std::size_t slot = f - 1;
-        const bool with_candidates = f >= 1 && f <= 3;
-        if (with_candidates) {
-          const float* cw = p.candidate_w_.data() + p.candidate_weight_index(slot, gold_t);
-          for (const auto& cd : cands[ex]) {
-            const int ci = p.class_index_[f][static_cast<std::size_t>(cd.cls)];
-            if (ci < 0) continue;
-            for (std::size_t q = 0; q < cd.feature_count; ++q) prob[static_cast<std::size_t>(ci)] += cw[cd.features[q]];
-          }
+      }
+      for (std::size_t t = 0; t < n_types; ++t)
+        if (joint || t == gt) fill_block(ex, t);
+      for (std::size_t f = 0; f < parser_field_count; ++f)
+        for (std::size_t k = p.offset_[f]; k < p.offset_[f + 1]; ++k)
+          grad_field[k] = pr[gt * g + k] - (k == p.offset_[f] + gold[ex][f] ? 1.0f : 0.0f);
+      grad = grad_field;
+      if (joint) {
+        // Distribution over the valid tuples and its marginals per (type block, label).
+        const std::size_t n = p.valid_tuple_count();
+        tuple_score.resize(n);
+        float best = -std::numeric_limits<float>::infinity();
+        for (std::size_t i = 0; i < n; ++i) {
+          const float* l = lp.data() + p.tuples_[0][i] * g;
+          float v = p.tuple_bonus_[i];
+          for (std::size_t f = 0; f < parser_field_count; ++f) v += l[p.offset_[f] + p.tuples_[f][i]];
+          tuple_score[i] = v;
+          best = std::max(best, v);
         }
-        for (std::size_t c = 0; c < k; ++c) m = std::max(m, prob[c]);
         double z = 0;
-        for (std::size_t c = 0; c < k; ++c) z += (prob[c] = std::exp(prob[c] - m));
-        for (std::size_t c = 0; c < k; ++c) {
-          const float grad0 = static_cast<float>(prob[c] / z) - (c == gold[ex][f] ? 1.0f : 0.0f);
-          for (const auto j : fx) {
-            float& wi = w[j * n_classes + off + c];
-            const float grad = grad0 + l2 * wi;
-            float& gi = g2[j * n_classes + off + c];
-            gi += grad * grad;
-            wi -= lr * grad / std::sqrt(gi + 1e-8f);
-          }
+        for (std::size_t i = 0; i < n; ++i) z += std::exp(static_cast<double>(tuple_score[i] - best));
+        std::fill(marg.begin(), marg.end(), 0.0f);
+        std::fill(type_prob.begin(), type_prob.end(), 0.0);
+        for (std::size_t i = 0; i < n; ++i) {
+          const double q = std::exp(static_cast<double>(tuple_score[i] - best)) / z;
+          if (q < 1e-7) continue;
+          const std::size_t t = p.tuples_[0][i];
+          type_prob[t] += q;
+          for (std::size_t f = 0; f < parser_field_count; ++f) marg[t * g + p.offset_[f] + p.tuples_[f][i]] += static_cast<float>(q);
         }
-        if (with_candidates) {
-          const std::size_t base = p.candidate_weight_index(slot, gold_t);
+        for (std::size_t t = 0; t < n_types; ++t)
+          for (std::size_t k = 0; k < g; ++k) marg[t * g + k] -= static_cast<float>(type_prob[t]) * pr[t * g + k];
+        for (std::size_t k = 0; k < g; ++k) {
+          float s = grad_field[k];
+          for (std::size_t t = 0; t < n_types; ++t) s += marg[t * g + k];
+          grad[k] += beta * s;
+        }
+      }
+      for (std::size_t f = 0; f < parser_field_count; ++f) {
+        const auto& fx = f == 0 ? feats[ex] : arg_feats[ex];
+        for (std::size_t k = p.offset_[f]; k < p.offset_[f + 1]; ++k)
+          for (const auto j : fx) adagrad(w[j * n_classes + k], g2[j * n_classes + k], grad[k]);
+      }
+      for (std::size_t t = 0; t < n_types; ++t) {
+        if (!joint && t != gt) continue;
+        for (std::size_t slot = 0; slot < p.candidate_fields.size(); ++slot) {
+          const std::size_t f = p.candidate_fields[slot];
+          const std::size_t wbase = p.candidate_weight_index(slot, static_cast<std::size_t>(p.labels_[0][t]));
           for (const auto& cd : cands[ex]) {
             const int ci = p.class_index_[f][static_cast<std::size_t>(cd.cls)];
             if (ci < 0) continue;
-            const auto c = static_cast<std::size_t>(ci);
-            const float grad0 = static_cast<float>(prob[c] / z) - (c == gold[ex][f] ? 1.0f : 0.0f);
+            const std::size_t k = p.offset_[f] + static_cast<std::size_t>(ci);
+            const float own = t == gt ? grad_field[k] : 0.0f;
+            const float grad0 = own + (joint ? beta * (marg[t * g + k] + own) : 0.0f);
             for (std::size_t q = 0; q < cd.feature_count; ++q) {
-              const std::size_t idx = base + cd.features[q];
-              float& wi = p.candidate_w_[idx];
-              const float grad = grad0 + l2 * wi;
-              cand_g2[idx] += grad * grad;
-              wi -= lr * grad / std::sqrt(cand_g2[idx] + 1e-8f);
+              const std::size_t idx = wbase + cd.features[q];
+              adagrad(p.candidate_w_[idx], cand_g2[idx], grad0);
             }
           }
         }
@@ -779,7 +971,6 @@ inline statistical_parser train_parser(std::span<const labelled_goal> data, cons
     p.row_begin_.push_back(static_cast<std::uint32_t>(p.entry_class_.size()));
   }
   for (auto& v : p.candidate_w_) v = detail::dequantize_weight(detail::quantize_weight(v));
-  p.build_tuples();
   return p;
 }
 

@@ -88,6 +88,62 @@ inline void sentence_features(const std::vector<std::string_view>& words, std::v
   out.push_back(feature_hash("b", prev, "</s>"));
 }
 
+/// The singular of an English plural noun by suffix rules ("cups" → "cup", "knives" → "knife",
+/// "shelves" → "shelf", "boxes" → "box", "potatoes" → "potato", "batteries" → "battery"); other
+/// words (shorter than 4 letters, or ending in "ss", "us", "is" or not in "s") are returned as they are.
+[[nodiscard]] constexpr std::string_view singular_stem(std::string_view w, std::string_view& suffix) noexcept {
+  suffix = {};
+  const auto ends = [&](std::string_view s) { return w.size() >= s.size() && w.substr(w.size() - s.size()) == s; };
+  if (w.size() < 4 || !ends("s") || ends("ss") || ends("us") || ends("is")) return w;
+  if (ends("ies") && w.size() > 4) {
+    suffix = "y";
+    return w.substr(0, w.size() - 3);
+  }
+  if (ends("ives")) {
+    suffix = "ife";
+    return w.substr(0, w.size() - 4);
+  }
+  if (ends("lves")) {
+    suffix = "f";
+    return w.substr(0, w.size() - 3);
+  }
+  if (ends("xes") || ends("ches") || ends("shes") || ends("sses") || ends("oes")) return w.substr(0, w.size() - 2);
+  return w.substr(0, w.size() - 1);
+}
+
+/// `out` = the singular_stem() of every word; the views point into `buffer` (overwritten).
+inline void stem_words(const std::vector<std::string_view>& words, std::string& buffer, std::vector<std::string_view>& out) {
+  buffer.clear();
+  std::size_t total = 0;
+  for (const auto w : words) total += w.size() + 2;
+  buffer.reserve(total);  // no reallocation below: the views stay valid
+  out.clear();
+  for (const auto w : words) {
+    std::string_view suffix;
+    const std::string_view stem = singular_stem(w, suffix);
+    const std::size_t start = buffer.size();
+    buffer.append(stem);
+    buffer.append(suffix);
+    out.emplace_back(buffer.data() + start, buffer.size() - start);
+  }
+}
+
+/// Appends, for each word whose stem differs from it, the unigram and "last marker" features of
+/// the stem (so that "cups" also fires the features of "cup").
+inline void stem_features(const std::vector<std::string_view>& words, const std::vector<std::string_view>& stems,
+                          std::vector<std::uint64_t>& out) {
+  std::string_view marker = "^";
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    if (is_context_marker(words[i])) {
+      marker = words[i];
+      continue;
+    }
+    if (stems[i] == words[i]) continue;
+    out.push_back(feature_hash("u", stems[i]));
+    out.push_back(feature_hash("m", marker, stems[i]));
+  }
+}
+
 /// The feature `h` conjoined with task type index `t` (a splitmix64 finaliser of h and t).
 [[nodiscard]] constexpr std::uint64_t conjoined_hash(std::uint64_t h, std::size_t t) noexcept {
   std::uint64_t z = h + 0x9E3779B97F4A7C15ull * (static_cast<std::uint64_t>(t) + 1);
