@@ -1,5 +1,7 @@
-// Fast marching at FILM's size and beyond: full field (exact heap / untidy queue, orders 1 and 2)
-// and early exit at an 11x11 agent window (plain and FMM*). Items = frozen cells (ns per cell).
+// Fast marching at FILM's size and beyond, 240² ... 4000²: full field (exact heap / untidy queue,
+// orders 1 and 2) on four patterns (FILM-like room, free space, 20 % random clutter, serpentine
+// maze) and early exit at an 11x11 agent window about 40 cells from the goal (plain and FMM*).
+// Items = frozen cells, so items_per_second gives ns per frozen cell; compare sizes for growth.
 #include <film/fmm/fast_marching.hpp>
 
 #include <benchmark/benchmark.h>
@@ -9,13 +11,40 @@
 
 namespace {
 
-// A FILM-like room of n x n cells: outer walls, two inner walls with doors, furniture boxes, all
-// grown by FILM's 4x4 obstacle dilation (the layout scales with n).
+enum pattern : long { room_pattern = 0, free_pattern = 1, clutter_pattern = 2, maze_pattern = 3 };
+
+// An n x n test grid. room: outer walls, two inner walls with doors, furniture boxes, all grown by
+// FILM's 4x4 obstacle dilation (the layout scales with n); free: no obstacle; clutter: 20 % of the
+// cells blocked at random; maze: horizontal walls every 8 rows, each with a 3-cell gap at
+// alternating ends (one serpentine corridor). The goal sits at (3n/4, n/3), the agent about 40
+// cells away; both moved to the nearest free cell.
 struct room {
   std::size_t n;
   std::vector<std::uint8_t> free;
   film::cell goal, agent;
-  explicit room(std::size_t size) : n(size), free(size * size, 1) {
+  explicit room(std::size_t size, long kind = room_pattern) : n(size), free(size * size, 1) {
+    if (kind == room_pattern)
+      build_room();
+    else if (kind == clutter_pattern)
+      build_clutter();
+    else if (kind == maze_pattern)
+      build_maze();
+    goal = nearest_free({static_cast<std::int32_t>(3 * n / 4), static_cast<std::int32_t>(n / 3)});
+    agent = nearest_free({goal.row, goal.col + 40});  // about 2 m away
+  }
+  void build_clutter() {
+    std::mt19937 g(11);
+    std::bernoulli_distribution blocked(0.2);
+    for (auto& v : free) v = blocked(g) ? 0 : 1;
+  }
+  void build_maze() {
+    for (std::size_t r = 8, k = 0; r < n; r += 8, ++k)
+      for (std::size_t c = 0; c < n; ++c) {
+        const bool gap = k % 2 == 0 ? c + 3 >= n : c < 3;
+        if (!gap) free[r * n + c] = 0;
+      }
+  }
+  void build_room() {
     std::mt19937 g(7);
     std::vector<std::uint8_t> obst(n * n, 0);
     const std::size_t w = std::max<std::size_t>(2, n / 120);
@@ -39,8 +68,6 @@ struct room {
               const std::size_t rr = r + dr, cc = c + dc;
               if (rr >= 2 && cc >= 2 && rr - 2 < n && cc - 2 < n) free[(rr - 2) * n + cc - 2] = 0;
             }
-    goal = nearest_free({static_cast<std::int32_t>(3 * n / 4), static_cast<std::int32_t>(n / 3)});
-    agent = nearest_free({goal.row, goal.col + 40});  // about 2 m away
   }
   // The free cell nearest to `c` (ring search), so goal and agent are never sealed in furniture.
   [[nodiscard]] film::cell nearest_free(film::cell c) const {
@@ -58,7 +85,7 @@ struct room {
 
 template <class Queue>
 void bm_full(benchmark::State& state) {
-  const room rm(static_cast<std::size_t>(state.range(0)));
+  const room rm(static_cast<std::size_t>(state.range(0)), state.range(2));
   film::fmm_workspace<Queue> ws(rm.n, rm.n);
   film::fmm_problem pb;
   pb.traversable = film::make_view(static_cast<const std::uint8_t*>(rm.free.data()), rm.n, rm.n);
@@ -74,6 +101,9 @@ void bm_full(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(res.frozen));
   state.counters["frozen"] = static_cast<double>(res.frozen);
+  state.counters["ns_per_frozen"] = benchmark::Counter(static_cast<double>(res.frozen) * 1e-9,
+                                                       benchmark::Counter::kIsIterationInvariantRate |
+                                                           benchmark::Counter::kInvert);
 }
 
 template <class Queue>
@@ -99,15 +129,23 @@ void bm_window(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(res.frozen));
   state.counters["frozen"] = static_cast<double>(res.frozen);
+  state.counters["ns_per_frozen"] = benchmark::Counter(static_cast<double>(res.frozen) * 1e-9,
+                                                       benchmark::Counter::kIsIterationInvariantRate |
+                                                           benchmark::Counter::kInvert);
 }
 
+// Args: n, order, pattern.
 void sizes(benchmark::internal::Benchmark* b) {
-  for (long n : {240L, 480L, 960L, 1920L, 4000L})
-    for (long order : {1L, 2L}) b->Args({n, order});
+  b->ArgNames({"n", "order", "pattern"});
+  for (long pat : {room_pattern, free_pattern, clutter_pattern, maze_pattern})
+    for (long n : {240L, 480L, 960L, 1920L, 4000L})
+      for (long order : {1L, 2L}) b->Args({n, order, pat});
   b->Unit(benchmark::kMillisecond);
 }
+// Args: n, order, heuristic (FMM*); the room pattern.
 void window_sizes(benchmark::internal::Benchmark* b) {
-  for (long n : {240L, 960L})
+  b->ArgNames({"n", "order", "heuristic"});
+  for (long n : {240L, 480L, 960L, 1920L, 4000L})
     for (long order : {1L, 2L})
       for (long h : {0L, 1L}) b->Args({n, order, h});
   b->Unit(benchmark::kMicrosecond);

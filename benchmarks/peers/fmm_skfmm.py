@@ -6,7 +6,8 @@ For each grid (FILM-like rooms 240² ... 4000², an object goal, free space, clu
   skfmm_film the same plus FILM's filling of masked cells with max + 1 (FILM_SPEC §2.5)
   heap       film_fmm, exact binary heap (scikit-fmm-identical values)
   untidy     film_fmm, untidy O(1) queue (textbook order-2 rule)
-  exit       film_fmm, untidy queue, early exit at the agent's 11x11 window (what FILM reads)
+  exit       film_fmm, untidy queue, early exit at the agent's 11x11 window (what FILM reads), with
+             --no-field: the values stay in the workspace, as in FILM's navigator (no H×W copy)
   exit*      the same with the FMM* heuristic (weight 0.5)
 Times are medians of thread CPU time (the machine is shared; wall time would mostly measure the run
 queue); film_fmm reports its solve time without file I/O (cpu_ms). The agent sits
@@ -42,11 +43,12 @@ def median_time(fn, repeat):
     return float(np.median(ts)) * 1e3
 
 
-def film(exe, tmp, args, repeat):
+def film(exe, tmp, args, repeat, frozen=False):
     r = subprocess.run([exe, *args, "--repeat", str(repeat)], capture_output=True, text=True, cwd=tmp)
     if r.returncode != 0:
         raise RuntimeError(r.stderr)
-    return float(r.stderr.split("cpu_ms=")[1].split()[0])
+    ms = float(r.stderr.split("cpu_ms=")[1].split()[0])
+    return (ms, int(r.stderr.split("frozen=")[1].split()[0])) if frozen else ms
 
 
 def agent_window(m, src, d):
@@ -73,7 +75,7 @@ def main():
                   ("clutter240", *fmm_grids.random_obstacles(240, 0.3, 0))]
     print(f"# scikit-fmm {skfmm.__version__} vs film_fmm, medians in ms; ratios = skfmm / film")
     hdr = ("grid", "order", "reached", "skfmm", "skfmm_film", "heap", "untidy", "exit", "exit*",
-           "x heap", "x untidy", "x exit", "x exit*", "ns/cell untidy")
+           "x heap", "x untidy", "x exit", "x exit*", "ns/cell untidy", "frozen exit", "ns/cell exit")
     print("| " + " | ".join(hdr) + " |")
     print("|" + "---|" * len(hdr))
     with tempfile.TemporaryDirectory() as tmp:
@@ -102,13 +104,14 @@ def main():
                 frep = max(3, rep * 4)
                 t_heap = film(a.film_fmm, tmp, base, frep)
                 t_unt = film(a.film_fmm, tmp, base + ["--queue", "untidy", "--textbook"], frep)
-                t_exit = film(a.film_fmm, tmp, base + ["--queue", "untidy", "--textbook", "--query", "q.npy"], frep)
-                t_star = film(a.film_fmm, tmp, base + ["--queue", "untidy", "--textbook", "--query", "q.npy",
-                                                        "--heuristic"], frep)
+                exit_args = base + ["--queue", "untidy", "--textbook", "--query", "q.npy", "--no-field"]
+                t_exit, n_exit = film(a.film_fmm, tmp, exit_args, frep * 5, frozen=True)
+                t_star = film(a.film_fmm, tmp, exit_args + ["--heuristic"], frep * 5)
                 reached = int(np.isfinite(d).sum())
                 row = (name, order, reached, f"{t_sk:.2f}", f"{t_skf:.2f}", f"{t_heap:.3f}", f"{t_unt:.3f}",
                        f"{t_exit:.3f}", f"{t_star:.3f}", f"{t_sk / t_heap:.1f}", f"{t_sk / t_unt:.1f}",
-                       f"{t_skf / t_exit:.1f}", f"{t_skf / t_star:.1f}", f"{t_unt * 1e6 / reached:.1f}")
+                       f"{t_skf / t_exit:.1f}", f"{t_skf / t_star:.1f}", f"{t_unt * 1e6 / reached:.1f}", n_exit,
+                       f"{t_exit * 1e6 / n_exit:.1f}")
                 print("| " + " | ".join(str(x) for x in row) + " |", flush=True)
 
 

@@ -133,11 +133,7 @@ class basic_untidy_queue {
   /// Empties the queue for cell indices `< cells`; bucket width = `key_step / BucketsPerStep`.
   /// @pre key_step > 0 and finite.
   void reset(std::size_t cells, double key_step) {
-    if (next_.size() < cells) {
-      next_.resize(cells);
-      prev_.resize(cells);
-      bucket_.resize(cells);
-    }
+    if (node_.size() < cells) node_.resize(cells);
     std::size_t want = 1;
     while (want < BucketsPerStep * span_steps + 2) want *= 2;
     if (head_.size() != want) head_.assign(want, nil);
@@ -151,14 +147,21 @@ class basic_untidy_queue {
   /// "No cell" in the bucket lists.
   static constexpr std::uint32_t nil = std::numeric_limits<std::uint32_t>::max();
 
+  /// A queued cell's list links and ring slot, together so one cache line serves an update.
+  /// The slot (bucket index modulo the ring size) identifies the bucket: every queued cell's
+  /// bucket lies in [current, current + ring size - 2], where slots are unique.
+  struct node {
+    std::uint32_t next;
+    std::uint32_t prev;
+    std::uint32_t slot;
+  };
+
   /// The queue's state as raw pointers and scalars, for a marching loop that keeps it in
   /// registers (`detail::fmm_core::fast_march`): take it with `cursor()`, use it instead of the
   /// queue, give it back with `commit()`. The member functions below work through it too.
   struct ring {
     std::uint32_t* head;
-    std::uint32_t* next;
-    std::uint32_t* prev;
-    std::uint64_t* bucket;
+    node* nodes;
     std::uint64_t mask;
     double inv_width;
     std::uint64_t current;
@@ -171,7 +174,7 @@ class basic_untidy_queue {
     }
     void update(std::uint32_t cell, double key) noexcept {
       const std::uint64_t b = bucket_of(key);
-      if (b == bucket[cell]) return;
+      if ((b & mask) == nodes[cell].slot) return;
       unlink(cell);
       link(cell, b);
     }
@@ -191,26 +194,24 @@ class basic_untidy_queue {
       return b < current ? current : b;
     }
     void link(std::uint32_t cell, std::uint64_t b) noexcept {
-      std::uint32_t& h = head[b & mask];
-      next[cell] = h;
-      prev[cell] = nil;
-      if (h != nil) prev[h] = cell;
+      const auto slot = static_cast<std::uint32_t>(b & mask);
+      std::uint32_t& h = head[slot];
+      nodes[cell] = {h, nil, slot};
+      if (h != nil) nodes[h].prev = cell;
       h = cell;
-      bucket[cell] = b;
     }
     void unlink(std::uint32_t cell) noexcept {
-      const std::uint32_t n = next[cell];
-      const std::uint32_t p = prev[cell];
-      if (p != nil)
-        next[p] = n;
+      const node e = nodes[cell];
+      if (e.prev != nil)
+        nodes[e.prev].next = e.next;
       else
-        head[bucket[cell] & mask] = n;
-      if (n != nil) prev[n] = p;
+        head[e.slot] = e.next;
+      if (e.next != nil) nodes[e.next].prev = e.prev;
     }
   };
   /// The queue's state for a marching loop; valid until the next `reset` or member call.
   [[nodiscard]] ring cursor() noexcept {
-    return {head_.data(), next_.data(), prev_.data(), bucket_.data(), mask_, inv_width_, current_, size_};
+    return {head_.data(), node_.data(), mask_, inv_width_, current_, size_};
   }
   /// Takes back the state of a cursor obtained from `cursor()`.
   void commit(const ring& r) noexcept {
@@ -245,9 +246,7 @@ class basic_untidy_queue {
 
  private:
   std::vector<std::uint32_t> head_;
-  std::vector<std::uint32_t> next_;
-  std::vector<std::uint32_t> prev_;
-  std::vector<std::uint64_t> bucket_;
+  std::vector<node> node_;
   std::uint64_t mask_ = 0;
   double inv_width_ = 1.0;
   std::uint64_t current_ = 0;
