@@ -1,5 +1,8 @@
 // One FILM planning decision on the 240x240 map (traversable map, goal map, FMM with early exit,
 // short-term goal, action): the C++ counterpart of benchmarks/peers/planning_numpy.py.
+// Arg 0: search goal (0) or object region (1); arg 1: distance-field reuse off (0, a fresh FMM solve
+// every decision, what the peer does) or on (1: the map and pose do not change here, so every
+// decision after the first reuses the field; the upper bound of that fast path).
 #include <film/planning/navigator.hpp>
 
 #include <benchmark/benchmark.h>
@@ -24,7 +27,9 @@ void bm_decision(benchmark::State& state) {
     for (std::size_t r = 50; r < 70; ++r)
       for (std::size_t c = 50; c < 66; ++c) goal[r * n + c] = 1;  // an object region
   }
-  film::navigator<> nav(n, n);
+  film::planning_config cfg;
+  cfg.reuse_distance_field = state.range(1) != 0;
+  film::navigator<> nav(n, n, cfg);
   const film::pose2 pose{6.0, 6.0, 0.0};
   for (auto _ : state) {
     const auto d = nav.next_action(film::make_view(static_cast<const float*>(obs.data()), n, n), pose,
@@ -36,4 +41,4 @@ void bm_decision(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(bm_decision)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(bm_decision)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMicrosecond);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <optional>
 #include <vector>
@@ -58,6 +59,8 @@ class navigator {
     collision_.assign(rows * cols, 0);
     visited_.assign(rows * cols, 0);
     trav_.assign(prow_ * pcol_, 0);
+    field_trav_.assign(prow_ * pcol_, 0);
+    field_target_.assign(prow_ * pcol_, 0);
     scratch_.assign(prow_ * pcol_, 0);
     goal_pad_.assign(prow_ * pcol_, 0);
     target_.assign(prow_ * pcol_, 0);
@@ -79,6 +82,7 @@ class navigator {
     last_pose_.reset();
     last_action_ = action_kind::stop;
     decisions_ = 0;
+    field_valid_ = false;
   }
   /// Call when the goal changes (a new search goal or subtask, FILM_SPEC §2.4): resets the dilation
   /// degree and forgets the wall goal.
@@ -185,6 +189,11 @@ class navigator {
   [[nodiscard]] const_mask_view traversable() const noexcept { return make_view(trav_.data(), prow_, pcol_); }
   /// The configuration.
   [[nodiscard]] const planning_config& config() const noexcept { return cfg_; }
+  /// FMM solves run so far (since construction), and distance fields reused instead of a solve
+  /// (`planning_config::reuse_distance_field`).
+  [[nodiscard]] std::size_t fmm_solves() const noexcept { return solves_; }
+  /// Distance fields reused instead of a solve since construction.
+  [[nodiscard]] std::size_t field_reuses() const noexcept { return reuses_; }
 
  private:
   void finish(const pose2& pose, action_kind a) {
@@ -215,6 +224,10 @@ class navigator {
         if (c.row >= 0 && c.col >= 0 && static_cast<std::size_t>(c.row) < prow_ && static_cast<std::size_t>(c.col) < pcol_)
           queries_.push_back(c);
       }
+    if (cfg_.reuse_distance_field && field_reusable(agent_p)) {
+      ++reuses_;
+      return ws_.value(agent_p);
+    }
     fmm_problem pb;
     pb.traversable = make_view(static_cast<const std::uint8_t*>(trav_.data()), prow_, pcol_);
     pb.sources = sources_;
@@ -223,7 +236,62 @@ class navigator {
     opt.order = cfg_.fmm_order;
     opt.unblock_sources = true;  // FILM's phi[goal] = 0 unmasks goal cells (§2.5)
     last_ = fast_marching(pb, opt, ws_);
+    ++solves_;
+    // What the field in ws_ was computed on (field_reusable() compares the next problem with it).
+    field_trav_ = trav_;
+    field_target_ = target_;
+    field_valid_ = last_.status == fmm_status::complete || last_.status == fmm_status::queries_frozen;
+    field_complete_ = last_.status == fmm_status::complete;
     return ws_.value(agent_p);
+  }
+
+  // True when a fresh solve on (trav_, target_) would give the field in ws_ at every query cell and
+  // the same decision (see planning_config::reuse_distance_field). The exact-heap march freezes cells
+  // in groups of increasing value, each computed from frozen cells at most 2 steps away along the axes;
+  // values already frozen never change and do not depend on where the march stops. So a fresh march
+  // repeats the cached one up to the first group holding a cell within 2 cells (Chebyshev) of a cell
+  // whose traversability changed; if every query froze before that (value below all such cells), the
+  // query values are the same. A query left at +inf (unreachable, or a blocked agent cell) also makes
+  // the fill value (field max + 1) matter: then only a complete, unchanged field is reused. With a
+  // finite value at the agent the fill cannot win (docs/planning.md).
+  [[nodiscard]] bool field_reusable(cell agent_p) const {
+    if (!field_valid_ || target_ != field_target_) return false;
+    double level = 0.0;
+    for (const cell& q : queries_) {
+      const auto i = static_cast<std::size_t>(q.row) * pcol_ + static_cast<std::size_t>(q.col);
+      if (trav_[i] != field_trav_[i]) return false;
+      const double v = ws_.value(q);
+      if (std::isinf(v)) {
+        if (trav_[i] == 0 && q != agent_p) continue;  // blocked in both fields: +inf either way
+        if (!field_complete_) return false;
+        level = v;  // the whole field must be unchanged
+      } else if (v > level) {
+        level = v;
+      }
+    }
+    const auto changed_near = [&](std::size_t i) {
+      const auto r = static_cast<std::int64_t>(i / pcol_), c = static_cast<std::int64_t>(i % pcol_);
+      for (std::int64_t dr = -2; dr <= 2; ++dr)
+        for (std::int64_t dc = -2; dc <= 2; ++dc) {
+          const cell y{static_cast<std::int32_t>(r + dr), static_cast<std::int32_t>(c + dc)};
+          if (ws_.value(y) <= level) return true;  // off the grid: +inf
+        }
+      return false;
+    };
+    // Word-wise scan for changed cells (most words are equal).
+    const std::size_t n = trav_.size();
+    std::size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+      std::uint64_t a = 0, b = 0;
+      std::memcpy(&a, trav_.data() + i, 8);
+      std::memcpy(&b, field_trav_.data() + i, 8);
+      if (a == b) continue;
+      for (std::size_t j = i; j < i + 8; ++j)
+        if (trav_[j] != field_trav_[j] && changed_near(j)) return false;
+    }
+    for (; i < n; ++i)
+      if (trav_[i] != field_trav_[i] && changed_near(i)) return false;
+    return true;
   }
 
   // §2.7: a uniformly random cell of the agent's 8-connected traversable region.
@@ -249,6 +317,10 @@ class navigator {
   morphology_workspace mws_;
   goal_workspace gws_;
   fmm_result last_{};
+  std::vector<std::uint8_t> field_trav_, field_target_;  // what the field in ws_ was solved on
+  bool field_valid_ = false;
+  bool field_complete_ = false;  // the field in ws_ is a complete march (no early exit)
+  std::size_t solves_ = 0, reuses_ = 0;
   std::size_t degree_ = 0;
   std::optional<cell> wall_goal_;
   std::size_t collision_width_ = 5;

@@ -45,6 +45,12 @@ struct planning_config {
   /// ±turn_threshold_deg (a diagonal of the 0.25 m lattice) makes the agent turn toward it instead of
   /// bumping again. FILM's strict `> 45` keeps moving ahead there and can stay stuck (docs/planning.md).
   bool turn_on_blocked_diagonal = false;
+  /// Not a FILM rule, a speed-up with identical decisions (on by default): `navigator` keeps the last
+  /// distance field and reuses it when the FMM target is the same, the short-term-goal candidates were
+  /// frozen by that solve and no cell whose traversability changed since lies within 2 cells of a cell
+  /// at or below the candidates' largest distance (FMM values up to a level depend only on cells up
+  /// to that level). tests/planning compares decisions with and without it on random episodes.
+  bool reuse_distance_field = true;
 
   /// @throws std::invalid_argument naming the first field out of range.
   void validate() const {
@@ -64,29 +70,16 @@ struct planning_config {
   }
 };
 
-/// FILM's traversable map (FILM_SPEC §2.2), padded: `out` is (H + 2·pad) × (W + 2·pad), 1 = traversable.
-///  1. obstacle where `obstacle(r, c) > obstacle_threshold`; 2. dilated by a square of
-///  `obstacle_dilation` (scipy's origin for even sizes); 3. traversable = not dilated; 4. collision
-///  cells blocked; 5. visited cells traversable; 6. the (2·agent_clearance+1)² block around `agent`
-///  traversable; 7. a `pad`-cell traversable border; 8. the non-traversable set dilated by a disk
-///  of `border_dilation` and complemented.
-/// @param obstacle H×W obstacle channel (values in [0, 1]). @param collision, visited H×W masks or
-///   empty. @param agent the agent's cell (unpadded, clipped to the map). @param scratch H_p×W_p
-///   scratch mask. @param ws morphology scratch.
-/// @throws std::invalid_argument for mismatched shapes.
-inline void traversable_map(strided_view<const float, 2> obstacle, const_mask_view collision, const_mask_view visited,
+namespace detail {
+
+/// The traversable map composed from the general morphology kernels (`dilate_square`, `dilate_disk`):
+/// the obviously-correct version of `traversable_map`, used for configurations the row kernel does
+/// not cover and as the reference of its tests. Shapes are checked by the caller.
+inline void traversable_map_kernels(strided_view<const float, 2> obstacle, const_mask_view collision,
+                                    const_mask_view visited,
                             cell agent, const planning_config& cfg, mask_view scratch, mask_view out,
                             morphology_workspace& ws) {
   const std::size_t h = obstacle.shape[0], w = obstacle.shape[1], p = cfg.pad;
-  detail::require(out.shape[0] == h + 2 * p && out.shape[1] == w + 2 * p, "film::traversable_map(): out has shape ",
-                  out.shape[0], " x ", out.shape[1], ", expected ", h + 2 * p, " x ", w + 2 * p);
-  detail::require(scratch.shape == out.shape, "film::traversable_map(): scratch shape differs from out");
-  detail::require(collision.data == nullptr || (collision.shape[0] == h && collision.shape[1] == w),
-                  "film::traversable_map(): collision has shape ", collision.shape[0], " x ", collision.shape[1],
-                  ", expected ", h, " x ", w);
-  detail::require(visited.data == nullptr || (visited.shape[0] == h && visited.shape[1] == w),
-                  "film::traversable_map(): visited has shape ", visited.shape[0], " x ", visited.shape[1],
-                  ", expected ", h, " x ", w);
   // Steps 1-2 in the interior of `scratch` (the border stays obstacle-free: FILM pads after dilating).
   for (std::size_t r = 0; r < out.shape[0]; ++r)
     for (std::size_t c = 0; c < out.shape[1]; ++c) scratch(r, c) = 0;
@@ -114,6 +107,128 @@ inline void traversable_map(strided_view<const float, 2> obstacle, const_mask_vi
   dilate_disk(scratch, out, cfg.border_dilation, ws);
   for (std::size_t r = 0; r < out.shape[0]; ++r)
     for (std::size_t c = 0; c < out.shape[1]; ++c) out(r, c) = out(r, c) != 0 ? 0 : 1;
+}
+
+
+/// The traversable map in contiguous row passes over bytes (auto-vectorised at -O3): threshold, the
+/// square as `obstacle_dilation` shifted ORs per row and per column, the collision / visited / agent
+/// rules, then the disk as shifted ORs of its rows. The same result as `traversable_map_kernels`
+/// (tests/planning check it on random maps). @pre unit column strides, shapes checked by the caller.
+inline void traversable_map_rows(strided_view<const float, 2> obstacle, const_mask_view collision,
+                                 const_mask_view visited, cell agent, const planning_config& cfg, mask_view scratch,
+                                 mask_view out, morphology_workspace& ws) {
+  const std::size_t h = obstacle.shape[0], w = obstacle.shape[1], p = cfg.pad;
+  const std::size_t hp = h + 2 * p, wp = w + 2 * p;
+  ws.reserve(hp, wp);
+  const std::size_t before = (cfg.obstacle_dilation - 1) / 2, after = cfg.obstacle_dilation / 2;
+  std::uint8_t* FILM_RESTRICT hd = ws.mask.data();  // h × w: obstacles dilated along rows
+  const auto row_of = [](auto view, std::size_t r) {
+    return view.data + static_cast<std::ptrdiff_t>(r) * view.strides[0];
+  };
+  // dst[c] |= src[c + d] for every d in [−lo, hi] with c + d inside [0, n).
+  const auto or_shifts = [](std::uint8_t* FILM_RESTRICT dst, const std::uint8_t* FILM_RESTRICT src, std::size_t n,
+                            std::size_t lo, std::size_t hi) {
+    for (std::size_t d = 1; d <= lo && d < n; ++d)
+      for (std::size_t c = d; c < n; ++c) dst[c] = static_cast<std::uint8_t>(dst[c] | src[c - d]);
+    for (std::size_t d = 1; d <= hi && d < n; ++d)
+      for (std::size_t c = 0; c + d < n; ++c) dst[c] = static_cast<std::uint8_t>(dst[c] | src[c + d]);
+  };
+  // Steps 1-2a: threshold (into out's interior, free until step 8) and the square's row reach.
+  for (std::size_t r = 0; r < h; ++r) {
+    const float* FILM_RESTRICT src = row_of(obstacle, r);
+    std::uint8_t* FILM_RESTRICT ob = row_of(out, r + p) + p;
+    const float thr = cfg.obstacle_threshold;
+    for (std::size_t c = 0; c < w; ++c) ob[c] = src[c] > thr ? 1 : 0;
+    std::uint8_t* FILM_RESTRICT dst = hd + r * w;
+    std::copy(ob, ob + w, dst);
+    or_shifts(dst, ob, w, before, after);
+  }
+  // Steps 2b-6: the square's column reach, collisions blocked, visited cells free, into scratch's
+  // interior (scratch = the blocked set); the border stays free (step 7).
+  for (std::size_t r = 0; r < p; ++r) {
+    std::fill(row_of(scratch, r), row_of(scratch, r) + wp, std::uint8_t{0});
+    std::fill(row_of(scratch, hp - 1 - r), row_of(scratch, hp - 1 - r) + wp, std::uint8_t{0});
+  }
+  for (std::size_t r = 0; r < h; ++r) {
+    std::uint8_t* FILM_RESTRICT row = row_of(scratch, r + p);
+    std::fill(row, row + p, std::uint8_t{0});
+    std::fill(row + p + w, row + wp, std::uint8_t{0});
+    std::uint8_t* FILM_RESTRICT b = row + p;
+    const std::size_t r0 = r >= before ? r - before : 0, r1 = std::min(h - 1, r + after);
+    std::copy(hd + r0 * w, hd + r0 * w + w, b);
+    for (std::size_t q = r0 + 1; q <= r1; ++q) {
+      const std::uint8_t* FILM_RESTRICT s = hd + q * w;
+      for (std::size_t c = 0; c < w; ++c) b[c] = static_cast<std::uint8_t>(b[c] | s[c]);
+    }
+    if (collision.data != nullptr) {
+      const std::uint8_t* FILM_RESTRICT k = row_of(collision, r);
+      for (std::size_t c = 0; c < w; ++c) b[c] = static_cast<std::uint8_t>(b[c] | (k[c] != 0));
+    }
+    if (visited.data != nullptr) {
+      const std::uint8_t* FILM_RESTRICT v = row_of(visited, r);
+      for (std::size_t c = 0; c < w; ++c) b[c] = static_cast<std::uint8_t>(b[c] & (v[c] == 0));
+    }
+  }
+  const auto k = static_cast<std::int64_t>(cfg.agent_clearance);
+  const std::int64_t ar = std::clamp<std::int64_t>(agent.row, 0, static_cast<std::int64_t>(h) - 1);
+  const std::int64_t ac = std::clamp<std::int64_t>(agent.col, 0, static_cast<std::int64_t>(w) - 1);
+  const std::int64_t r_end = std::min<std::int64_t>(static_cast<std::int64_t>(h) - 1, ar + k);
+  const std::int64_t c_end = std::min<std::int64_t>(static_cast<std::int64_t>(w) - 1, ac + k);
+  for (std::int64_t r = std::max<std::int64_t>(0, ar - k); r <= r_end; ++r)
+    for (std::int64_t c = std::max<std::int64_t>(0, ac - k); c <= c_end; ++c)
+      row_of(scratch, static_cast<std::size_t>(r) + p)[static_cast<std::size_t>(c) + p] = 0;
+  // Step 8: the disk of radius R is, per row offset dr, a row reach of floor(sqrt(R² − dr²)).
+  const auto rad = static_cast<std::int64_t>(cfg.border_dilation);
+  for (std::size_t r = 0; r < hp; ++r) {
+    std::uint8_t* FILM_RESTRICT o = row_of(out, r);
+    std::fill(o, o + wp, std::uint8_t{0});
+    for (std::int64_t dr = -rad; dr <= rad; ++dr) {
+      const std::int64_t q = static_cast<std::int64_t>(r) + dr;
+      if (q < 0 || q >= static_cast<std::int64_t>(hp)) continue;
+      std::int64_t reach = 0;
+      while ((reach + 1) * (reach + 1) + dr * dr <= rad * rad) ++reach;
+      const std::uint8_t* FILM_RESTRICT s = row_of(scratch, static_cast<std::size_t>(q));
+      for (std::size_t c = 0; c < wp; ++c) o[c] = static_cast<std::uint8_t>(o[c] | s[c]);
+      or_shifts(o, s, wp, static_cast<std::size_t>(reach), static_cast<std::size_t>(reach));
+    }
+    for (std::size_t c = 0; c < wp; ++c) o[c] = static_cast<std::uint8_t>(o[c] == 0);
+  }
+}
+
+}  // namespace detail
+
+/// FILM's traversable map (FILM_SPEC §2.2), padded: `out` is (H + 2·pad) × (W + 2·pad), 1 = traversable.
+///  1. obstacle where `obstacle(r, c) > obstacle_threshold`; 2. dilated by a square of
+///  `obstacle_dilation` (scipy's origin for even sizes); 3. traversable = not dilated; 4. collision
+///  cells blocked; 5. visited cells traversable; 6. the (2·agent_clearance+1)² block around `agent`
+///  traversable; 7. a `pad`-cell traversable border; 8. the non-traversable set dilated by a disk
+///  of `border_dilation` and complemented.
+/// @param obstacle H×W obstacle channel (values in [0, 1]). @param collision, visited H×W masks or
+///   empty. @param agent the agent's cell (unpadded, clipped to the map). @param scratch H_p×W_p
+///   scratch mask. @param ws morphology scratch.
+/// @throws std::invalid_argument for mismatched shapes.
+/// Runs in row passes whose cost grows with `obstacle_dilation` and `border_dilation`² (FILM's 4 and 1:
+/// about a dozen passes over the map); views with a column stride other than 1 or dilations above 8
+/// use the general morphology kernels (same result).
+inline void traversable_map(strided_view<const float, 2> obstacle, const_mask_view collision, const_mask_view visited,
+                            cell agent, const planning_config& cfg, mask_view scratch, mask_view out,
+                            morphology_workspace& ws) {
+  const std::size_t h = obstacle.shape[0], w = obstacle.shape[1], p = cfg.pad;
+  detail::require(out.shape[0] == h + 2 * p && out.shape[1] == w + 2 * p, "film::traversable_map(): out has shape ",
+                  out.shape[0], " x ", out.shape[1], ", expected ", h + 2 * p, " x ", w + 2 * p);
+  detail::require(scratch.shape == out.shape, "film::traversable_map(): scratch shape differs from out");
+  detail::require(collision.data == nullptr || (collision.shape[0] == h && collision.shape[1] == w),
+                  "film::traversable_map(): collision has shape ", collision.shape[0], " x ", collision.shape[1],
+                  ", expected ", h, " x ", w);
+  detail::require(visited.data == nullptr || (visited.shape[0] == h && visited.shape[1] == w),
+                  "film::traversable_map(): visited has shape ", visited.shape[0], " x ", visited.shape[1],
+                  ", expected ", h, " x ", w);
+  const auto unit = [](auto view) { return view.data == nullptr || view.shape[1] <= 1 || view.strides[1] == 1; };
+  if (unit(obstacle) && unit(collision) && unit(visited) && unit(scratch) && unit(out) && cfg.obstacle_dilation <= 8 &&
+      cfg.border_dilation <= 8)
+    detail::traversable_map_rows(obstacle, collision, visited, agent, cfg, scratch, out, ws);
+  else
+    detail::traversable_map_kernels(obstacle, collision, visited, agent, cfg, scratch, out, ws);
 }
 
 /// FILM's collision strip (FILM_SPEC §2.3) after a MoveAhead from `before` that ended at `after`:
