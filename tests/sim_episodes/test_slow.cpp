@@ -17,9 +17,9 @@
 namespace fs = std::filesystem;
 using namespace film;
 
-// Known to fall short of the 90 % target while the simulator measures the 1.5 m reach from the camera
-// (AI2-THOR: from the agent's capsule); see docs/sim_episodes.md. [!mayfail] reports without failing the run.
-TEST_CASE("replay: the expert actions of the ALFRED sample satisfy their goals", "[sim_episodes][data][slow][!mayfail]") {
+// Issue 7's fidelity measure: at least 90 % of ALFRED's validated expert plans succeed in the imported
+// scenes (measured 91.9 %, docs/sim_episodes.md).
+TEST_CASE("replay: the expert actions of the ALFRED sample satisfy their goals", "[sim_episodes][data][slow]") {
   const auto alfred = film::testing::alfred_data_dir();
   FILM_REQUIRE_DATA(alfred, "ALFRED data");
   std::map<std::string, std::array<std::size_t, 2>> per_type;
