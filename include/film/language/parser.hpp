@@ -7,8 +7,9 @@
 /// receptacle, toggle target, sliced) over hashed features of FILM's normalised sentence (unigrams,
 /// bigrams, and "last preposition/conjunction before the word" × word). Decoding is joint: the
 /// returned (type, arguments) tuple maximises the sum of the fields' log-probabilities over the tuples
-/// that check_instruction() accepts (templates + ALFRED's compatibility table), so an impossible parse
-/// is never returned. `confidence` is the probability of that tuple among all valid tuples.
+/// that check_instruction() accepts (templates + ALFRED's compatibility table), plus a prior over the
+/// tuples counted in training, so an impossible parse is never returned. `confidence` is the
+/// probability of that tuple among all valid tuples.
 #pragma once
 
 #include <algorithm>
@@ -123,7 +124,7 @@ statistical_parser train_parser(std::span<const labelled_goal> data, const parse
 
 /// The statistical instruction parser (models film::InstructionParser).
 ///
-/// Construct by train_parser(), load() or deserialize(). `parse()` is about 0.1 ms per sentence
+/// Construct by train_parser(), load() or deserialize(). `parse()` is about 0.05 ms per sentence
 /// (docs/language.md). Const members are safe for concurrent readers; the one-argument parse()
 /// uses an internal workspace and needs exclusive access (use the workspace overload from threads).
 class statistical_parser {
@@ -665,7 +666,7 @@ class statistical_parser {
 /// Deterministic for a given `options.seed` and input order. Every gold instruction must be valid
 /// (check_instruction()).
 /// @throws std::invalid_argument for an empty data set, an invalid gold instruction or bad options.
-/// Complexity: O(epochs · sentences · features · labels); about 5 s for ALFRED's 21k sentences.
+/// Complexity: O(epochs · sentences · features · labels); about 10 s for ALFRED's 21k sentences.
 inline statistical_parser train_parser(std::span<const labelled_goal> data, const parser_training_options& options) {
   detail::require(!data.empty(), "film::train_parser(): data is empty, expected labelled goals");
   detail::require(options.epochs > 0, "film::train_parser(): epochs ", options.epochs, " must be > 0");
