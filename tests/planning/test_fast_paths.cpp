@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "planning/reference_planning.hpp"
 #include "projection/alloc_counter.hpp"
 #include "support/data.hpp"
 #include "support/film_catch.hpp"
@@ -89,6 +90,36 @@ TEST_CASE("planning: the row-pass traversable map equals the morphology-kernel c
                                           film::make_view(slow.data(), hp, wp), ws2);
     INFO("trial " << trial << ": " << h << " x " << w << ", square " << cfg.obstacle_dilation << ", disk "
                   << cfg.border_dilation << ", pad " << cfg.pad << ", clearance " << cfg.agent_clearance);
+    REQUIRE(fast == slow);
+  }
+}
+
+TEST_CASE("planning: the bounding-box goal map equals the whole-grid reference on random goals", "[planning][fast]") {
+  const std::uint64_t seed = film::testing::test_seed(99);
+  INFO("seed " << seed << " (FILM_TEST_SEED)");
+  std::mt19937 gen(static_cast<std::mt19937::result_type>(seed));
+  film::goal_workspace gw;
+  film::morphology_workspace ws;
+  for (int trial = 0; trial < 400; ++trial) {
+    const std::size_t h = 1 + gen() % 50, w = 1 + gen() % 50;
+    std::vector<std::uint8_t> goal(h * w, 0);
+    const std::size_t blobs = gen() % 5;  // 0 = empty goal
+    for (std::size_t b = 0; b < blobs; ++b) {
+      const std::size_t r = gen() % h, c = gen() % w, bh = 1 + gen() % 8, bw = 1 + gen() % 8;
+      for (std::size_t i = r; i < std::min(h, r + bh); ++i)
+        for (std::size_t j = c; j < std::min(w, c + bw); ++j)
+          if (gen() % 4 != 0) goal[i * w + j] = static_cast<std::uint8_t>(1 + gen() % 200);
+    }
+    film::planning_config cfg;
+    cfg.goal_cross_half_thickness = gen() % 4;
+    const std::size_t degree = trial % 3 == 0 ? 0 : gen() % 30;
+    const bool found = gen() % 2 == 0;
+    std::vector<std::uint8_t> fast(h * w, 5), slow(h * w, 0);
+    const auto gv = film::make_view(static_cast<const std::uint8_t*>(goal.data()), h, w);
+    const std::size_t nf = film::goal_map(gv, degree, found, cfg, film::make_view(fast.data(), h, w), gw, ws);
+    const std::size_t ns = film::testing::reference_goal_map(gv, degree, found, cfg, film::make_view(slow.data(), h, w));
+    INFO("trial " << trial << ": " << h << " x " << w << ", degree " << degree << ", found " << found);
+    REQUIRE(nf == ns);
     REQUIRE(fast == slow);
   }
 }

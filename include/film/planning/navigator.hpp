@@ -121,12 +121,16 @@ class navigator {
     // §2.4: padded goal.
     std::fill(goal_pad_.begin(), goal_pad_.end(), std::uint8_t{0});
     std::size_t goal_cells = 0;
-    for (std::size_t r = 0; r < rows_; ++r)
-      for (std::size_t c = 0; c < cols_; ++c)
-        if (goal(r, c) != 0) {
-          goal_pad_[(r + cfg_.pad) * pcol_ + c + cfg_.pad] = 1;
-          ++goal_cells;
-        }
+    for (std::size_t r = 0; r < rows_; ++r) {
+      std::uint8_t* FILM_RESTRICT dst = goal_pad_.data() + (r + cfg_.pad) * pcol_ + cfg_.pad;
+      if (goal.strides[1] == 1) {
+        const std::uint8_t* FILM_RESTRICT src = goal.data + static_cast<std::ptrdiff_t>(r) * goal.strides[0];
+        for (std::size_t c = 0; c < cols_; ++c) dst[c] = src[c] != 0;
+      } else {
+        for (std::size_t c = 0; c < cols_; ++c) dst[c] = goal(r, c) != 0;
+      }
+      for (std::size_t c = 0; c < cols_; ++c) goal_cells += dst[c];
+    }
     nav_decision out;
     if (goal_cells == 0 && !wall_goal_) {
       out.status = nav_status::no_goal;
@@ -213,9 +217,15 @@ class navigator {
                      target, gws_, mws_);
     }
     sources_.clear();
-    for (std::size_t r = 0; r < prow_; ++r)
-      for (std::size_t c = 0; c < pcol_; ++c)
-        if (target(r, c) != 0) sources_.push_back({static_cast<std::int32_t>(r), static_cast<std::int32_t>(c)});
+    for (std::size_t i = 0; i < target_.size(); i += 8) {
+      std::uint64_t word = 0;
+      const std::size_t len = std::min<std::size_t>(8, target_.size() - i);
+      std::memcpy(&word, target_.data() + i, len);
+      if (word == 0) continue;  // most of the target is empty
+      for (std::size_t j = i; j < i + len; ++j)
+        if (target_[j] != 0)
+          sources_.push_back({static_cast<std::int32_t>(j / pcol_), static_cast<std::int32_t>(j % pcol_)});
+    }
     queries_.clear();
     const auto s = static_cast<std::int32_t>(cfg_.step_size);
     for (std::int32_t i = -s; i <= s; i += s)

@@ -35,34 +35,63 @@ inline std::size_t goal_map(const_mask_view goal, std::size_t degree, bool found
                             mask_view out, goal_workspace& gw, morphology_workspace& ws) {
   const std::size_t h = goal.shape[0], w = goal.shape[1];
   detail::require(out.shape == goal.shape, "film::goal_map(): out shape differs from goal shape");
-  std::size_t count = 0;
-  for (std::size_t r = 0; r < h; ++r)
-    for (std::size_t c = 0; c < w; ++c) count += goal(r, c) != 0;
-  if (gw.tmp.size() < h * w) gw.tmp.resize(h * w);
-  if (gw.labels.size() < h * w) gw.labels.resize(h * w);
-  const mask_view tmp = make_view(gw.tmp.data(), h, w);
+  detail::require(h == 0 || w <= 1 || (goal.strides[1] == 1 && out.strides[1] == 1),
+                  "film::goal_map(): column strides ", goal.strides[1], " and ", out.strides[1], ", expected 1");
+  const auto row_in = [&](std::size_t r) { return goal.data + static_cast<std::ptrdiff_t>(r) * goal.strides[0]; };
+  const auto row_out = [&](std::size_t r) { return out.data + static_cast<std::ptrdiff_t>(r) * out.strides[0]; };
+  // Count the goal and find its bounding box: everything below happens inside the box grown by the
+  // dilation's reach (clipped to the grid), which gives the same result as the whole grid.
+  std::size_t count = 0, r0 = h, r1 = 0, c0 = w, c1 = 0;
+  for (std::size_t r = 0; r < h; ++r) {
+    const std::uint8_t* src = row_in(r);
+    std::size_t k = 0;
+    for (std::size_t c = 0; c < w; ++c) k += src[c] != 0;
+    if (k == 0) continue;
+    count += k;
+    r0 = std::min(r0, r);
+    r1 = r;
+    std::size_t first = 0, last = w - 1;
+    while (src[first] == 0) ++first;
+    while (src[last] == 0) --last;
+    c0 = std::min(c0, first);
+    c1 = std::max(c1, last);
+  }
+  for (std::size_t r = 0; r < h; ++r) std::fill(row_out(r), row_out(r) + w, std::uint8_t{0});
+  if (count == 0) return 0;
+  const std::size_t reach = degree > 0 ? std::max(degree, cfg.goal_cross_half_thickness) : 0;
+  const std::size_t br0 = r0 - std::min(r0, reach), br1 = std::min(h - 1, r1 + reach);
+  const std::size_t bc0 = c0 - std::min(c0, reach), bc1 = std::min(w - 1, c1 + reach);
+  const std::size_t bh = br1 - br0 + 1, bw = bc1 - bc0 + 1;
+  const std::ptrdiff_t gi = static_cast<std::ptrdiff_t>(br0) * goal.strides[0] + static_cast<std::ptrdiff_t>(bc0);
+  const const_mask_view g{goal.data + gi, {bh, bw}, goal.strides};
+  const mask_view o{out.data + static_cast<std::ptrdiff_t>(br0) * out.strides[0] + static_cast<std::ptrdiff_t>(bc0),
+                    {bh, bw}, out.strides};
+  if (gw.tmp.size() < bh * bw) gw.tmp.resize(h * w);
+  if (gw.labels.size() < bh * bw) gw.labels.resize(h * w);
+  const mask_view tmp = make_view(gw.tmp.data(), bh, bw);
   if (count > 1) {
-    std::fill(gw.tmp.begin(), gw.tmp.begin() + static_cast<std::ptrdiff_t>(h * w), std::uint8_t{0});
-    (void)label_components(goal, make_view(gw.labels.data(), h, w), gw.components, ws);
+    std::fill(gw.tmp.begin(), gw.tmp.begin() + static_cast<std::ptrdiff_t>(bh * bw), std::uint8_t{0});
+    (void)label_components(g, make_view(gw.labels.data(), bh, bw), gw.components, ws);
     for (const component& k : gw.components) {
-      const auto r = static_cast<std::size_t>(std::clamp(std::lround(k.row_mean), 0L, static_cast<long>(h) - 1));
-      const auto c = static_cast<std::size_t>(std::clamp(std::lround(k.col_mean), 0L, static_cast<long>(w) - 1));
-      tmp(r, c) = 1;
+      // Means over the box, shifted back to the grid (exact: integer sums, see docs/planning.md).
+      const long r = std::clamp(std::lround(k.row_mean + static_cast<double>(br0)), 0L, static_cast<long>(h) - 1);
+      const long c = std::clamp(std::lround(k.col_mean + static_cast<double>(bc0)), 0L, static_cast<long>(w) - 1);
+      tmp(static_cast<std::size_t>(r) - br0, static_cast<std::size_t>(c) - bc0) = 1;
     }
   } else {
-    for (std::size_t r = 0; r < h; ++r)
-      for (std::size_t c = 0; c < w; ++c) tmp(r, c) = goal(r, c) != 0;
+    for (std::size_t r = 0; r < bh; ++r)
+      for (std::size_t c = 0; c < bw; ++c) tmp(r, c) = g(r, c) != 0;
   }
   if (degree > 0)
-    dilate_cross(tmp, out, degree, ws, cfg.goal_cross_half_thickness);
+    dilate_cross(tmp, o, degree, ws, cfg.goal_cross_half_thickness);
   else
-    for (std::size_t r = 0; r < h; ++r)
-      for (std::size_t c = 0; c < w; ++c) out(r, c) = tmp(r, c);
+    for (std::size_t r = 0; r < bh; ++r)
+      for (std::size_t c = 0; c < bw; ++c) o(r, c) = tmp(r, c);
   std::size_t n = 0;
-  for (std::size_t r = 0; r < h; ++r)
-    for (std::size_t c = 0; c < w; ++c) {
-      if (found && goal(r, c) != 0) out(r, c) = 1;
-      n += out(r, c) != 0;
+  for (std::size_t r = 0; r < bh; ++r)
+    for (std::size_t c = 0; c < bw; ++c) {
+      if (found && g(r, c) != 0) o(r, c) = 1;
+      n += o(r, c) != 0;
     }
   return n;
 }
