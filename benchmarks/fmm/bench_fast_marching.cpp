@@ -1,7 +1,7 @@
 // Fast marching at FILM's size and beyond, 240² ... 4000²: full field (exact heap / untidy queue,
 // orders 1 and 2) on four patterns (FILM-like room, free space, 20 % random clutter, serpentine
 // maze) and early exit at an 11x11 agent window about 40 cells from the goal (plain and FMM*).
-// Items = frozen cells, so items_per_second gives ns per frozen cell; compare sizes for growth.
+// Items = frozen cells: ns per frozen cell = 1e9 / items_per_second; compare sizes for growth.
 #include <film/fmm/fast_marching.hpp>
 
 #include <benchmark/benchmark.h>
@@ -101,9 +101,6 @@ void bm_full(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(res.frozen));
   state.counters["frozen"] = static_cast<double>(res.frozen);
-  state.counters["ns_per_frozen"] = benchmark::Counter(static_cast<double>(res.frozen) * 1e-9,
-                                                       benchmark::Counter::kIsIterationInvariantRate |
-                                                           benchmark::Counter::kInvert);
 }
 
 template <class Queue>
@@ -129,9 +126,6 @@ void bm_window(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(res.frozen));
   state.counters["frozen"] = static_cast<double>(res.frozen);
-  state.counters["ns_per_frozen"] = benchmark::Counter(static_cast<double>(res.frozen) * 1e-9,
-                                                       benchmark::Counter::kIsIterationInvariantRate |
-                                                           benchmark::Counter::kInvert);
 }
 
 // Args: n, order, pattern.
