@@ -304,34 +304,57 @@ struct fmm_core {
       if (!(diff < h)) return lo + h;
       return lo + 0.5 * (diff + std::sqrt(two_h2 - diff * diff));
     };
+    // Order 2, one axis: t = v1 (weight 1) or, when the second upwind neighbour is frozen and not
+    // above v1, t = (4 v1 - v2) / 3 (weight 9/4); weight 0 when the axis has no frozen neighbour.
+    struct axis_term {
+      double v1, t, w;
+    };
+    const auto term = [](double v1, double v2) noexcept {
+      const bool second = v1 < inf && v2 <= v1;
+      return axis_term{v1, second ? (4.0 * v1 - v2) * (1.0 / 3.0) : v1, v1 < inf ? (second ? 9.0 / 4.0 : 1.0) : 0.0};
+    };
+    const auto axis = [&](std::ptrdiff_t n, std::ptrdiff_t ax) noexcept {
+      const double a = fv(n - ax), b = fv(n + ax);
+      return a <= b ? term(a, fv(n - 2 * ax)) : term(b, fv(n + 2 * ax));
+    };
+    // Order 2 from both axes: the quadratic solved relative to the smaller t (no cancellation at
+    // large distances); one axis: t + h / sqrt(w); no real root: first order, as in `update()`.
+    const auto combine = [h, &solve1](axis_term x, axis_term y) noexcept {
+      const double lo = x.t < y.t ? x.t : y.t;
+      if (x.w == 0.0 || y.w == 0.0) return lo + (x.w + y.w == 1.0 ? h : h * (2.0 / 3.0));
+      const double ex = x.t - lo, ey = y.t - lo;
+      const double wa = x.w + y.w;
+      const double wb = x.w * ex + y.w * ey;
+      const double wc = x.w * ex * ex + y.w * ey * ey;
+      const double det = wb * wb - wa * (wc - h * h);
+      if (det > 0.0) return lo + (wb + std::sqrt(det)) / wa;
+      return solve1(x.v1, y.v1);
+    };
+    // The value of n from its frozen neighbours (any stencil).
     const auto value_at = [&](std::ptrdiff_t n) noexcept {
-      if constexpr (Order == 1) {
+      if constexpr (Order == 1)
         return solve1(std::min(fv(n - stride), fv(n + stride)), std::min(fv(n - 1), fv(n + 1)));
+      else
+        return combine(axis(n, stride), axis(n, 1));
+    };
+    // The same when the neighbour p = n - off just froze at vp and is n's smaller neighbour on that
+    // axis (the caller checked the cell beyond n): that axis needs no search.
+    const auto value_from = [&](std::ptrdiff_t n, std::ptrdiff_t off, double vp) noexcept {
+      const std::ptrdiff_t other = off == stride || off == -stride ? 1 : stride;
+      if constexpr (Order == 1)
+        return solve1(vp, std::min(fv(n - other), fv(n + other)));
+      else
+        return combine(term(vp, fv(n - 2 * off)), axis(n, other));
+    };
+    // The value of a far cell n reached from p = n - off at vp: every freeze turns all its far
+    // neighbours narrow, so p is n's only frozen neighbour.
+    const auto value_reached = [&](std::ptrdiff_t n, std::ptrdiff_t off, double vp) noexcept {
+      if constexpr (Order == 1) {
+        (void)n, (void)off;
+        return vp + h;
       } else {
-        // Per axis: t = v1 (weight 1) or, when the second upwind neighbour is frozen and not
-        // above v1, t = (4 v1 - v2) / 3 (weight 9/4); the quadratic is solved relative to the
-        // smaller t to avoid cancellation. No real root: first order, as in `update()`.
-        double v1[2], t[2], w[2];
-        const std::ptrdiff_t ax[2] = {stride, 1};
-        for (int k = 0; k < 2; ++k) {
-          const double a = fv(n - ax[k]), b = fv(n + ax[k]);
-          const std::ptrdiff_t side = a <= b ? -ax[k] : ax[k];
-          const double v2 = fv(n + 2 * side);
-          v1[k] = a <= b ? a : b;
-          const bool second = v1[k] < inf && v2 <= v1[k];
-          t[k] = second ? (4.0 * v1[k] - v2) * (1.0 / 3.0) : v1[k];
-          w[k] = v1[k] < inf ? (second ? 9.0 / 4.0 : 1.0) : 0.0;
-        }
-        const double lo = t[0] < t[1] ? t[0] : t[1];
-        if (w[0] == 0.0 || w[1] == 0.0)  // one axis: t + h / sqrt(w)
-          return lo + (w[0] + w[1] == 1.0 ? h : h * (2.0 / 3.0));
-        const double e0 = t[0] - lo, e1 = t[1] - lo;
-        const double wa = w[0] + w[1];
-        const double wb = w[0] * e0 + w[1] * e1;
-        const double wc = w[0] * e0 * e0 + w[1] * e1 * e1;
-        const double det = wb * wb - wa * (wc - h * h);
-        if (det > 0.0) return lo + (wb + std::sqrt(det)) / wa;
-        return solve1(v1[0], v1[1]);
+        const double v2 = fv(n - 2 * off);
+        return v2 <= vp ? (4.0 * vp - v2) * (1.0 / 3.0) + h * (2.0 / 3.0) : vp + h;
       }
     };
     const auto key = [&](double v, std::int64_t r, std::int64_t c) noexcept {
@@ -340,8 +363,7 @@ struct fmm_core {
       const std::int64_t dc = c < m.q_cmin ? m.q_cmin - c : (c > m.q_cmax ? c - m.q_cmax : 0);
       return v + m.h_scale * std::sqrt(static_cast<double>(dr * dr + dc * dc));
     };
-    const auto lower = [&](std::ptrdiff_t n, std::int64_t r, std::int64_t c) noexcept {
-      const double dn = value_at(n);
+    const auto lower = [&](std::ptrdiff_t n, double dn, std::int64_t r, std::int64_t c) noexcept {
       if (dn < d[n]) {  // the untidy queue never raises a tentative value (see `relax`)
         d[n] = dn;
         q.update(static_cast<std::uint32_t>(n), key(dn, r, c));
@@ -370,7 +392,7 @@ struct fmm_core {
         const std::ptrdiff_t n = pp + off;
         const std::uint8_t sn = st[n];
         if (sn == fmm_far) {
-          const double dn = value_at(n);
+          const double dn = value_reached(n, off, vg);
           d[n] = dn;
           st[n] = fmm_narrow;
           q.push(static_cast<std::uint32_t>(n), key(dn, r + drs[dir], c + dcs[dir]));
@@ -378,7 +400,7 @@ struct fmm_core {
           // p changes n's stencil only if it is now n's smaller neighbour on this axis.
           const std::ptrdiff_t o = n + off;
           if (st[o] == fmm_frozen && d[o] <= vg) continue;
-          lower(n, r + drs[dir], c + dcs[dir]);
+          lower(n, value_from(n, off, vg), r + drs[dir], c + dcs[dir]);
         } else if (Order == 2 && sn == fmm_frozen) {
           // p is now the second upwind neighbour of the narrow cell two steps away, through n:
           // it matters only if n is that cell's upwind neighbour and p is not above n.
@@ -386,7 +408,7 @@ struct fmm_core {
           if (st[n2] != fmm_narrow || vg > d[n]) continue;
           const std::ptrdiff_t o = n2 + off;
           if (st[o] == fmm_frozen && d[o] < d[n]) continue;
-          lower(n2, r + 2 * drs[dir], c + 2 * dcs[dir]);
+          lower(n2, value_at(n2), r + 2 * drs[dir], c + 2 * dcs[dir]);
         }
       }
     }
