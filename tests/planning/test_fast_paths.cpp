@@ -124,17 +124,17 @@ TEST_CASE("planning: the bounding-box goal map equals the whole-grid reference o
   }
 }
 
-TEST_CASE("planning: reusing the distance field gives the same decisions as a fresh solve on random episodes",
+TEST_CASE("planning: field reuse and skipped unreachable solves give the same decisions as fresh solves on random episodes",
           "[planning][fast]") {
   const std::uint64_t seed = film::testing::test_seed(7);
   INFO("seed " << seed << " (FILM_TEST_SEED)");
   std::mt19937 gen(static_cast<std::mt19937::result_type>(seed));
-  std::size_t reuses = 0, solves = 0;
+  std::size_t reuses = 0, solves = 0, skipped = 0;
   for (int episode = 0; episode < 6; ++episode) {
     world wd(gen, 6 + gen() % 12);
     film::planning_config fast_cfg, slow_cfg;
-    fast_cfg.reuse_distance_field = true;
-    slow_cfg.reuse_distance_field = false;
+    fast_cfg.reuse_distance_field = fast_cfg.skip_unreachable_solves = true;
+    slow_cfg.reuse_distance_field = slow_cfg.skip_unreachable_solves = false;
     fast_cfg.turn_on_blocked_diagonal = slow_cfg.turn_on_blocked_diagonal = episode % 2 == 1;
     if (episode % 3 == 2) fast_cfg.agent_clearance = slow_cfg.agent_clearance = 0;
     // A short dilation fallback keeps the test quick (each degree is one more solve).
@@ -149,7 +149,13 @@ TEST_CASE("planning: reusing the distance field gives the same decisions as a fr
     const auto new_goal = [&] {
       std::fill(goal.begin(), goal.end(), std::uint8_t{0});
       found = gen() % 2 == 0;
-      const std::size_t r = cellpos(gen), c = cellpos(gen);
+      std::size_t r = cellpos(gen), c = cellpos(gen);
+      // Every third goal lies in a seen obstacle (reached, if at all, through the dilation fallback).
+      const bool in_obstacle = gen() % 3 == 0;
+      for (int tries = 0; tries < 400 && in_obstacle && wd.seen[r * wd.n + c] < 0.5f; ++tries) {
+        r = cellpos(gen);
+        c = cellpos(gen);
+      }
       const std::size_t size = found ? 1 + gen() % 12 : 1;
       for (std::size_t i = r; i < std::min(wd.n, r + size); ++i)
         for (std::size_t j = c; j < std::min(wd.n, c + size + gen() % 3); ++j) goal[i * wd.n + j] = 1;
@@ -188,11 +194,14 @@ TEST_CASE("planning: reusing the distance field gives the same decisions as a fr
     }
     reuses += fast.field_reuses();
     solves += fast.fmm_solves();
+    skipped += fast.skipped_solves();
     REQUIRE(slow.field_reuses() == 0);
+    REQUIRE(slow.skipped_solves() == 0);
   }
   // The fast path must actually run, and fresh solves must still happen after changes.
-  INFO("reuses " << reuses << ", solves " << solves);
+  INFO("reuses " << reuses << ", solves " << solves << ", skipped " << skipped);
   CHECK(reuses > 50);
+  CHECK(skipped > 0);  // the skip path ran (the decisions above are identical either way)
   CHECK(solves > 50);
 }
 
@@ -205,7 +214,7 @@ TEST_CASE("planning: a steady-state navigator decision allocates nothing", "[pla
     for (std::size_t c = 180; c < 190; ++c) goal[r * n + c] = 1;
   for (const bool reuse : {true, false}) {
     film::planning_config cfg;
-    cfg.reuse_distance_field = reuse;
+    cfg.reuse_distance_field = cfg.skip_unreachable_solves = reuse;
     film::navigator<> nav(n, n, cfg);
     const auto ov = film::make_view(static_cast<const float*>(obs.data()), n, n);
     const auto gv = film::make_view(static_cast<const std::uint8_t*>(goal.data()), n, n);

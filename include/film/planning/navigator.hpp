@@ -61,6 +61,7 @@ class navigator {
     trav_.assign(prow_ * pcol_, 0);
     field_trav_.assign(prow_ * pcol_, 0);
     field_target_.assign(prow_ * pcol_, 0);
+    region_mark_.assign(prow_ * pcol_, 0);
     scratch_.assign(prow_ * pcol_, 0);
     goal_pad_.assign(prow_ * pcol_, 0);
     target_.assign(prow_ * pcol_, 0);
@@ -144,9 +145,19 @@ class navigator {
     if (!std::isfinite(d_agent) && decisions_ > 1) {
       fallback = true;
       if (!wall_goal_ && (found || cfg_.semantic_policy)) {
+        // A degree whose target does not touch the agent's 4-connected region cannot be reachable:
+        // skip its solve (planning_config::skip_unreachable_solves; a blocked agent cell solves all).
+        const std::size_t ai = static_cast<std::size_t>(agent_p.row) * pcol_ + static_cast<std::size_t>(agent_p.col);
+        const bool skip = cfg_.skip_unreachable_solves && trav_[ai] != 0;
+        if (skip) mark_agent_region(agent_p);
         while (!std::isfinite(d_agent) && degree_ + 1 < cfg_.max_goal_dilation) {
           ++degree_;
-          d_agent = solve_target(found, agent_p);
+          build_target(found);
+          if (skip && !target_touches_region()) {
+            ++skipped_;
+            continue;
+          }
+          d_agent = solve(agent_p);
         }
       }
       if (!std::isfinite(d_agent)) {
@@ -198,6 +209,8 @@ class navigator {
   [[nodiscard]] std::size_t fmm_solves() const noexcept { return solves_; }
   /// Distance fields reused instead of a solve since construction.
   [[nodiscard]] std::size_t field_reuses() const noexcept { return reuses_; }
+  /// Solves of the dilation fallback skipped as unreachable (`planning_config::skip_unreachable_solves`).
+  [[nodiscard]] std::size_t skipped_solves() const noexcept { return skipped_; }
 
  private:
   void finish(const pose2& pose, action_kind a) {
@@ -208,6 +221,12 @@ class navigator {
   // Builds the FMM target (goal map or wall goal), solves with early exit at the 9 candidates of
   // the agent's window, returns the distance at the agent (+inf = unreachable).
   double solve_target(bool found, cell agent_p) {
+    build_target(found);
+    return solve(agent_p);
+  }
+
+  // The FMM target (target_) and its cells (sources_).
+  void build_target(bool found) {
     const mask_view target = make_view(target_.data(), prow_, pcol_);
     if (wall_goal_ && !found) {
       std::fill(target_.begin(), target_.end(), std::uint8_t{0});
@@ -226,6 +245,10 @@ class navigator {
         if (target_[j] != 0)
           sources_.push_back({static_cast<std::int32_t>(j / pcol_), static_cast<std::int32_t>(j % pcol_)});
     }
+  }
+
+  // Solves for the target of build_target() (or reuses the field), returns the agent's distance.
+  double solve(cell agent_p) {
     queries_.clear();
     const auto s = static_cast<std::int32_t>(cfg_.step_size);
     for (std::int32_t i = -s; i <= s; i += s)
@@ -304,6 +327,39 @@ class navigator {
     return true;
   }
 
+  // region_mark_ = 1 on the agent's 4-connected traversable region (the cells a march from the
+  // region can reach) and on the cells 4-adjacent to it (a target cell there, even blocked, is an
+  // unblocked source next to the region). @pre the agent's cell is traversable.
+  void mark_agent_region(cell agent_p) {
+    std::fill(region_mark_.begin(), region_mark_.end(), std::uint8_t{0});
+    region_.clear();
+    const auto idx = [&](cell c) { return static_cast<std::size_t>(c.row) * pcol_ + static_cast<std::size_t>(c.col); };
+    region_.push_back(agent_p);
+    region_mark_[idx(agent_p)] = 2;  // 2 = in the region, 1 = next to it
+    for (std::size_t k = 0; k < region_.size(); ++k) {
+      const cell c = region_[k];
+      const cell next[4] = {{c.row - 1, c.col}, {c.row + 1, c.col}, {c.row, c.col - 1}, {c.row, c.col + 1}};
+      for (const cell& n : next) {
+        const bool inside = n.row >= 0 && n.col >= 0 && static_cast<std::size_t>(n.row) < prow_ &&
+                            static_cast<std::size_t>(n.col) < pcol_;
+        if (!inside) continue;
+        std::uint8_t& m = region_mark_[idx(n)];
+        if (m == 2) continue;
+        if (trav_[idx(n)] != 0) {
+          m = 2;
+          region_.push_back(n);
+        } else {
+          m = 1;
+        }
+      }
+    }
+  }
+  [[nodiscard]] bool target_touches_region() const {
+    for (const cell& c : sources_)
+      if (region_mark_[static_cast<std::size_t>(c.row) * pcol_ + static_cast<std::size_t>(c.col)] != 0) return true;
+    return false;
+  }
+
   // §2.7: a uniformly random cell of the agent's 8-connected traversable region.
   void pick_wall_goal(cell agent_p) {
     const auto labels = make_view(labels_.data(), prow_, pcol_);
@@ -330,7 +386,8 @@ class navigator {
   std::vector<std::uint8_t> field_trav_, field_target_;  // what the field in ws_ was solved on
   bool field_valid_ = false;
   bool field_complete_ = false;  // the field in ws_ is a complete march (no early exit)
-  std::size_t solves_ = 0, reuses_ = 0;
+  std::size_t solves_ = 0, reuses_ = 0, skipped_ = 0;
+  std::vector<std::uint8_t> region_mark_;  // mark_agent_region()
   std::size_t degree_ = 0;
   std::optional<cell> wall_goal_;
   std::size_t collision_width_ = 5;

@@ -51,6 +51,11 @@ struct planning_config {
   /// at or below the candidates' largest distance (FMM values up to a level depend only on cells up
   /// to that level). tests/planning compares decisions with and without it on random episodes.
   bool reuse_distance_field = true;
+  /// Not a FILM rule, a speed-up with identical decisions (on by default): while the §2.7 dilation
+  /// fallback grows the goal, a degree whose target has no cell in or 4-adjacent to the agent's
+  /// 4-connected traversable region is unreachable (the march spreads exactly over 4-connected
+  /// traversable cells from the unblocked goal cells), so its FMM solve is skipped.
+  bool skip_unreachable_solves = true;
 
   /// @throws std::invalid_argument naming the first field out of range.
   void validate() const {
