@@ -6,6 +6,7 @@
 //   film_search_ablation --episodes 20 --policies prior,uniform,none --sizes large
 //
 // Policies: `prior` = FILM (receptacle_prior_search<8>, used for small targets after 30 steps, as FILM);
+// `prior-early` = the same policy consulted from the first search goal on (policy_min_steps = 0);
 // `uniform` = the same agent with uniform_search<8> in the policy slot; `none` = FILM without its policy
 // (presets::film_alfred_without_policy(): uniform search goal, planner without the semantic-policy rule).
 //
@@ -17,7 +18,8 @@
 // goal object (the target of subtask 0, e.g. the Apple of "put an apple in the fridge") was found.
 // film decides it from the agent's per-decision log with film::first_goal_found() (eval/error_modes.hpp):
 // some decision of subtask 0 had its target's category on the semantic map or in the segmentation,
-// or the agent got past subtask 0. "When" is the first such decision (the agent's decision counter).
+// or the agent got past subtask 0. "When" is the index of the first such record in
+// agent.decision_records() — one record per act() call, i.e. per primitive action.
 //
 // Writes <out>/episodes.jsonl (resumable), <out>/ablation.json and <out>/ablation.png (bars), and
 // prints the tables.
@@ -60,15 +62,17 @@ using ablation_agent = film::agent<film::ground_truth_perception, film::ground_t
 ablation_agent make_agent(const std::string& policy) {
   film::agent_config cfg = policy == "none" ? film::presets::film_alfred_without_policy() : film::presets::film_alfred();
   cfg.automaton.success = film::success_source::environment;  // as presets::film_sim() (it says why)
-  film::any_search_policy<8> q = policy == "prior" ? film::any_search_policy<8>{film::receptacle_prior_search<8>{}}
-                                                   : film::any_search_policy<8>{film::uniform_search<8>{}};
+  if (policy == "prior-early") cfg.policy_min_steps = 0;      // the policy from the first search goal on
+  const bool prior = policy == "prior" || policy == "prior-early";
+  film::any_search_policy<8> q = prior ? film::any_search_policy<8>{film::receptacle_prior_search<8>{}}
+                                       : film::any_search_policy<8>{film::uniform_search<8>{}};
   return ablation_agent({}, {}, {}, std::move(q), cfg);
 }
 
 // One (size, policy) cell of the tables.
 struct group {
   std::size_t episodes = 0, successes = 0, found = 0;
-  std::vector<double> found_decision;  // decision of the first sighting, episodes where it was found
+  std::vector<double> found_act;  // act() index of the first sighting, episodes where it was found
   film::metrics_accumulator metrics;
 };
 
@@ -147,7 +151,7 @@ int main(int argc, char** argv) {
   bool fresh = false, quiet = false;
   CLI::App app{"film_search_ablation: SR and % 1st Goal Found with and without the search policy, by room size"};
   app.add_option("--episodes", episodes, "episodes per room size (every policy runs the same ones)")->capture_default_str();
-  app.add_option("--policies", policies_arg, "comma list of prior | uniform | none")->capture_default_str();
+  app.add_option("--policies", policies_arg, "comma list of prior | prior-early | uniform | none")->capture_default_str();
   app.add_option("--sizes", sizes_arg, "comma list of small | large")->capture_default_str();
   app.add_option("--seed", seed, "run seed")->capture_default_str();
   app.add_option("--threads", threads, "worker threads")->capture_default_str();
@@ -165,8 +169,9 @@ int main(int argc, char** argv) {
       sizes.push_back(s == "small" ? film::sim::room_size::small : film::sim::room_size::large);
     }
     for (const auto& p : policies)
-      if (p != "prior" && p != "uniform" && p != "none")
-        throw std::invalid_argument("film_search_ablation: --policies: '" + p + "' is not prior, uniform or none");
+      if (p != "prior" && p != "prior-early" && p != "uniform" && p != "none")
+        throw std::invalid_argument("film_search_ablation: --policies: '" + p +
+                                    "' is not prior, prior-early, uniform or none");
     if (policies.empty() || sizes.empty() || episodes == 0)
       throw std::invalid_argument("film_search_ablation: --episodes, --policies and --sizes must not be empty");
     const std::size_t P = policies.size(), S = sizes.size();
@@ -191,7 +196,7 @@ int main(int argc, char** argv) {
       for (std::size_t d = 0; d < log.decisions.size(); ++d) {
         const auto& rec = log.decisions[d];
         if (rec.subtask_index > 0 || rec.target_on_map || rec.target_in_view) {
-          r.extra["first_goal_found_at_decision"] = static_cast<double>(d);
+          r.extra["first_goal_found_at_act"] = static_cast<double>(d);
           break;
         }
       }
@@ -227,7 +232,7 @@ int main(int argc, char** argv) {
       c.successes += r.success ? 1 : 0;
       const bool found = r.extra.at("first_goal_found_paper") > 0.5;
       c.found += found ? 1 : 0;
-      if (found) c.found_decision.push_back(r.extra.at("first_goal_found_at_decision"));
+      if (found) c.found_act.push_back(r.extra.at("first_goal_found_at_act"));
       const film::episode_result* base = by_index[r.index - pi];
       if (pi > 0 && base != nullptr) {
         const bool base_found = base->extra.at("first_goal_found_paper") > 0.5;
@@ -248,7 +253,7 @@ int main(int argc, char** argv) {
     std::printf("film_search_ablation: %zu episodes (%zu run now, %zu resumed) in %.0f s, seed %llu\n\n",
                 run.results.size(), run.ran, run.resumed, run.elapsed_s, static_cast<unsigned long long>(seed));
     std::printf("%-8s %-8s %8s %16s %8s %22s %14s\n", "room", "policy", "episodes", "SR % [95% CI]", "GC %",
-                "1st Goal Found % [CI]", "median decision");
+                "1st Goal Found % [CI]", "median act #");
     for (std::size_t si = 0; si < S; ++si)
       for (std::size_t pi = 0; pi < P; ++pi) {
         const group& c = g[si][pi];
@@ -259,7 +264,7 @@ int main(int argc, char** argv) {
         std::printf("%-8s %-8s %8zu %6.2f [%4.1f,%4.1f] %8.2f %9.2f [%4.1f,%4.1f] %14.1f\n", size_name.c_str(),
                     policies[pi].c_str(), c.episodes, 100.0 * static_cast<double>(c.successes) / n, 100 * sr[0],
                     100 * sr[1], 100 * gc, 100.0 * static_cast<double>(c.found) / n, 100 * fg[0], 100 * fg[1],
-                    median(c.found_decision));
+                    median(c.found_act));
         nlohmann::json cell{{"episodes", c.episodes},
                             {"successes", c.successes},
                             {"SR", static_cast<double>(c.successes) / n},
@@ -269,7 +274,7 @@ int main(int argc, char** argv) {
                             {"first_goal_found", static_cast<double>(c.found) / n},
                             {"first_goal_found_count", c.found},
                             {"first_goal_found_ci95", fg},
-                            {"median_first_goal_decision", median(c.found_decision)}};
+                            {"median_first_goal_act", median(c.found_act)}};
         if (pi > 0)
           cell["paired_vs_" + policies[0]] = {{"only_" + policies[0] + "_success", paired[si][pi][0]},
                                               {"only_" + policies[pi] + "_success", paired[si][pi][1]},
