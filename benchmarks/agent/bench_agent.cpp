@@ -10,11 +10,12 @@
 // inputs at every decision, outside the agent's timed region:
 //   projection — a voxel_projector projecting the same frame at the agent's pose into a second map;
 //   planning   — a navigator given the agent's obstacle map, pose and goal (search cell or the
-//                target's region) whenever the agent planned; it is also asked with the
-//                distance-field reuse off, for the cost without that fast path;
+//                target's region) whenever the agent planned; a second one runs with the
+//                planner's fast paths off, for the cost without them;
 //   search     — the search policy on the agent's map every 25th decision (per call).
-// Medians over the timed decisions are reported as counters, in ms of thread CPU time (the machine
-// is shared; wall-clock medians are in the *_wall counters).
+// Medians (and means, p90, max) over the timed decisions are reported as counters, in ms of thread
+// CPU time (the machine is shared; the wall-clock median is decision_ms_wall). Arg 0 = warm-up
+// actions per episode, arg 1 = the agent's planner fast paths on (1) / off (0).
 #include <film/agent/agent.hpp>
 #include <film/agent/episode.hpp>
 #include <film/perception/ground_truth.hpp>
@@ -62,7 +63,9 @@ struct stopwatch {
 
 void bm_agent_decision(benchmark::State& state) {
   const auto warmup = static_cast<std::size_t>(state.range(0));
-  const film::agent_config cfg = film::presets::film_sim();
+  film::agent_config cfg = film::presets::film_sim();
+  // Arg 1: the planner's exact fast paths (distance-field reuse, skipped unreachable solves) on / off.
+  cfg.planning.reuse_distance_field = cfg.planning.skip_unreachable_solves = state.range(1) != 0;
   std::uint64_t seed = 0;
   auto ep = film::sim::generate_episode(1);
   film::sim::simulator env(ep.start);
@@ -76,7 +79,7 @@ void bm_agent_decision(benchmark::State& state) {
   std::vector<float> depth;
   std::vector<std::int32_t> labels, instances;
   film::planning_config slow_cfg = cfg.planning;
-  slow_cfg.reuse_distance_field = false;
+  slow_cfg.reuse_distance_field = slow_cfg.skip_unreachable_solves = false;
   film::navigator<> nav(cfg.grid.rows(), cfg.grid.cols(), cfg.planning, cfg.planner_seed);
   film::navigator<> nav_slow(cfg.grid.rows(), cfg.grid.cols(), slow_cfg, cfg.planner_seed);
   std::vector<std::uint8_t> goal(cfg.grid.rows() * cfg.grid.cols());
@@ -213,6 +216,6 @@ void bm_agent_decision(benchmark::State& state) {
   state.counters["planning_noreuse_mean_ms"] = mean(slow_c);
   state.counters["projection_mean_ms"] = mean(proj_c);
 }
-BENCHMARK(bm_agent_decision)->Arg(30)->Unit(benchmark::kMillisecond)->Iterations(400);
+BENCHMARK(bm_agent_decision)->Args({30, 1})->Args({30, 0})->Unit(benchmark::kMillisecond)->Iterations(400);
 
 }  // namespace

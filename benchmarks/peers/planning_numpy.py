@@ -109,19 +109,25 @@ def main():
             decision(obs, goal, found, (120, 120), 0.0, visited, collision)
             ts.append(time.perf_counter() - t)
         rows.append([("search goal" if not found else "object region"), float(np.median(ts)) * 1e3])
-    film_ms = [None, None]
+    # film_bench_planning: bm_decision/<goal>/<reuse>; reuse 0 = a fresh FMM solve per decision (what
+    # this script does), 1 = the navigator's distance-field reuse on an unchanged map and pose.
+    film_ms = {}
     if a.bench:
         r = subprocess.run([a.bench, "--benchmark_format=json", "--benchmark_repetitions=5",
                             "--benchmark_report_aggregates_only=true"], capture_output=True, text=True)
         for b in json.loads(r.stdout)["benchmarks"]:
             if b["name"].endswith("_median"):
-                k = 0 if "/0" in b["name"] else 1
-                film_ms[k] = b["real_time"] / (1e3 if b["time_unit"] == "us" else 1e6 if b["time_unit"] == "ns" else 1)
-    print("| decision (240², FILM_SPEC §2.2-2.6) | NumPy/SciPy/skfmm ms | film ms | ratio |")
-    print("|---|---|---|---|")
-    for (name, t), f in zip(rows, film_ms):
-        print(f"| {name} | {t:.2f} | {f:.3f} | {t / f:.1f} |" if f else f"| {name} | {t:.2f} | - | - |")
-
+                parts = b["name"][:-len("_median")].split("/")
+                scale = 1e3 if b["time_unit"] == "us" else 1e6 if b["time_unit"] == "ns" else 1
+                film_ms[(int(parts[1]), int(parts[2]) if len(parts) > 2 else 0)] = b["real_time"] / scale
+    print("| decision (240², FILM_SPEC §2.2-2.6) | NumPy/SciPy/skfmm ms | film ms (fresh solve) | ratio "
+          "| film ms (field reused) |")
+    print("|---|---|---|---|---|")
+    for k, (name, t) in enumerate(rows):
+        f, g = film_ms.get((k, 0)), film_ms.get((k, 1))
+        fs = f"{f:.3f} | {t / f:.1f}" if f else "- | -"
+        gs = f"{g:.3f}" if g else "-"
+        print(f"| {name} | {t:.2f} | {fs} | {gs} |")
 
 if __name__ == "__main__":
     sys.exit(main())
