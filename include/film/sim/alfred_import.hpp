@@ -96,6 +96,21 @@ struct import_options {
   double max_outside_m = 3.0;
   /// Clearance kept between furniture boxes and the centres of free cells, metres.
   double agent_clearance_m = 0.15;
+  /// Give every blocked cell a visible box (see detail::add_blocked_cell_fillers): in AI2-THOR a
+  /// position the layout leaves out is blocked by geometry the agent sees (a wall, a sofa, a table
+  /// that is not an ALFRED object of the episode); without it film::sim blocks the agent by
+  /// invisible walls. false = only the imported objects and the room's outer walls are drawn.
+  bool fill_blocked_cells = true;
+  /// Height of a blocked cell's box when nothing constrains it, metres (furniture height; lowered
+  /// under any recorded object over the cell and never above a receptacle it overlaps).
+  double blocked_cell_height_m = 0.75;
+  /// Blocked cells are filled over the free grid's extent plus this many cells on each side (the
+  /// outer walls stand 0.5 m = 2 cells beyond the grid).
+  std::size_t blocked_cell_margin = 2;
+  /// Clearance between a blocked cell's box and the centres of its free 4-neighbours, metres: the
+  /// radius of the agent's capsule with which AI2-THOR computes reachable positions (0.2 m assumed),
+  /// the nearest an obstacle can be to a reachable position.
+  double blocked_cell_clearance_m = 0.20;
 };
 
 namespace detail {
@@ -253,6 +268,76 @@ inline void shrink_from_free_cells(aabb& b, vec3 keep, const free_grid& g, doubl
 
 inline bool footprint_contains(const aabb& b, double x, double z, double tol) {
   return x >= b.lo.x - tol && x <= b.hi.x + tol && z >= b.lo.z - tol && z <= b.hi.z + tol;
+}
+
+/// Fills cells that ALFRED's layout blocks with visible boxes (`structure_kind::furniture`, no
+/// class), so that the simulator never blocks the agent where it sees free floor: AI2-THOR's
+/// reachable positions leave a cell out because something is there. A blocked cell (not free, on
+/// the grid's extent plus `margin` cells) gets a box over its 0.25 m square, cut back to `clear_m`
+/// from the centres of free 4-neighbours, unless its centre already lies in the footprint of an
+/// imported receptacle or structure. The box stands on the floor; its top is `height_m`, lowered to
+/// the top of any on-top receptacle within 0.25 m and below the bottom of any recorded object
+/// within 0.5 m (so no object is moved, and none is hidden behind a box taller than what it rests
+/// on), and to 0 (no box) within 0.3 m of a receptacle that holds objects inside (a cabinet, drawer
+/// or fridge front stays open to view). Runs of equal boxes along a row are merged. Objects `0 … n_fixed − 1` of `s` are the fixed receptacles, the rest the movable objects.
+inline void add_blocked_cell_fillers(scene& s, std::size_t n_fixed, double height_m, std::size_t margin, double clear_m) {
+  const free_grid& g = s.grid;
+  const double half = g.cell_m / 2, near_inside = 0.3, near_object = 0.5, near_receptacle = 0.25;
+  const auto m = static_cast<std::int64_t>(margin);
+  const auto overlaps = [](const aabb& b, double x0, double x1, double z0, double z1, double gap) {
+    return b.lo.x < x1 + gap && b.hi.x > x0 - gap && b.lo.z < z1 + gap && b.hi.z > z0 - gap;
+  };
+  const std::size_t n_structures = s.structures.size();
+  for (std::int64_t r = -m; r < static_cast<std::int64_t>(g.rows) + m; ++r) {
+    std::optional<structure> run;
+    const auto flush = [&] {
+      if (run) s.structures.push_back(*run);
+      run.reset();
+    };
+    for (std::int64_t c = -m; c < static_cast<std::int64_t>(g.cols) + m; ++c) {
+      if (g.is_free(r, c)) {
+        flush();
+        continue;
+      }
+      const double cx = g.x_of(c), cz = g.z_of(r);
+      bool covered = false;
+      for (std::size_t i = 0; i < n_fixed && !covered; ++i)
+        covered = s.objects[i].box.hi.y > 0.1 && footprint_contains(s.objects[i].box, cx, cz, 0.0);
+      for (std::size_t i = 0; i < n_structures && !covered; ++i)
+        covered = s.structures[i].kind == structure_kind::furniture && footprint_contains(s.structures[i].box, cx, cz, 0.0);
+      // The square, cut back from free neighbours, and kept inside the outer walls (the grid's extent
+      // plus `margin` cells, cell centres included).
+      const double x0 = std::max(g.is_free(r, c - 1) ? g.x_of(c - 1) + clear_m : cx - half, g.x_of(-m));
+      const double x1 = std::min(g.is_free(r, c + 1) ? g.x_of(c + 1) - clear_m : cx + half,
+                                 g.x_of(static_cast<std::int64_t>(g.cols) - 1 + m));
+      const double z0 = std::max(g.is_free(r - 1, c) ? g.z_of(r - 1) + clear_m : cz - half, g.z_of(-m));
+      const double z1 = std::min(g.is_free(r + 1, c) ? g.z_of(r + 1) - clear_m : cz + half,
+                                 g.z_of(static_cast<std::int64_t>(g.rows) - 1 + m));
+      double top = height_m;
+      for (std::size_t i = 0; i < s.objects.size() && !covered; ++i) {
+        const scene_object& o = s.objects[i];
+        if (i >= n_fixed) {
+          if (overlaps(o.box, x0, x1, z0, z1, near_object)) top = std::min(top, o.box.lo.y - 0.01);
+        } else if (o.holds == holding::inside) {
+          if (overlaps(o.box, x0, x1, z0, z1, near_inside)) top = std::min(top, o.box.lo.y);
+        } else if (overlaps(o.box, x0, x1, z0, z1, near_receptacle)) {
+          top = std::min(top, o.box.hi.y);
+        }
+      }
+      if (covered || top < 0.15 || x1 <= x0 || z1 <= z0) {
+        flush();
+        continue;
+      }
+      if (run && std::abs(run->box.lo.z - z0) < 1e-9 && std::abs(run->box.hi.z - z1) < 1e-9 &&
+          std::abs(run->box.hi.y - top) < 1e-9 && std::abs(run->box.hi.x - x0) < 1e-9) {
+        run->box.hi.x = x1;
+        continue;
+      }
+      flush();
+      run = structure{structure_kind::furniture, {{x0, 0.0, z0}, {x1, top, z1}}, no_class};
+    }
+    flush();
+  }
 }
 
 }  // namespace detail
@@ -733,6 +818,10 @@ inline bool footprint_contains(const aabb& b, double x, double z, double tol) {
       const aabb& o = s.objects[i].box;
       s.structures.push_back({structure_kind::furniture, {{o.lo.x, 0.0, o.lo.z}, {o.hi.x, o.lo.y, o.hi.z}}, s.objects[i].cls});
     }
+
+  if (opt.fill_blocked_cells)
+    detail::add_blocked_cell_fillers(s, n_fixed, opt.blocked_cell_height_m, opt.blocked_cell_margin,
+                                     opt.blocked_cell_clearance_m);
 
   // --- room: bounds, floor, ceiling and walls around everything ---
   aabb b{{gx_lo - 0.5, 0.0, gz_lo - 0.5}, {gx_hi + 0.5, 3.0, gz_hi + 0.5}};
