@@ -71,6 +71,8 @@ struct agent_log_entry {
   decision_reason reason = decision_reason::navigate;  ///< why (the automaton's reason)
   goal_kind goal = goal_kind::none;    ///< what the agent was heading for
   cell goal_cell{-1, -1};              ///< a representative goal cell (search cell or region centre)
+  cell short_term_goal{-1, -1};        ///< the planner's short-term goal when it was asked (map cell)
+  nav_status planner_status = nav_status::no_goal;  ///< the planner's verdict when it was asked
   pose2 pose;                          ///< the agent's odometry pose when the action was chosen
   bool target_on_map = false;          ///< the target class had a region on the map
   bool target_in_view = false;         ///< the target class was segmented in the frame
@@ -166,9 +168,10 @@ class agent {
     if (done()) return action::stop();
     decision_facts facts = facts_for(automaton_.target_class());
     goal_kind goal = goal_kind::none;
+    nav_decision step;
     if (automaton_.needs_plan(facts)) {
       goal = build_goal(facts.target_on_map);
-      const nav_decision step = navigator_.next_action(map_.plane(index(channel::obstacle)), pose_, goal_view(),
+      step = navigator_.next_action(map_.plane(index(channel::obstacle)), pose_, goal_view(),
                                                        goal == goal_kind::object);
       facts.plan = to_advice(step, goal == goal_kind::object);
     }
@@ -185,6 +188,8 @@ class agent {
     e.reason = pending_.reason;
     e.goal = goal;
     e.goal_cell = goal == goal_kind::search ? search_goal_ : goal == goal_kind::object ? region_cell_ : cell{-1, -1};
+    e.short_term_goal = goal == goal_kind::none ? cell{-1, -1} : step.short_term_goal;
+    e.planner_status = step.status;
     e.pose = pose_;
     e.target_on_map = facts.target_on_map;
     e.target_in_view = facts.target.pixel_count > 0;
@@ -231,6 +236,8 @@ class agent {
 
   /// The semantic map.
   [[nodiscard]] const semantic_map& map() const noexcept { return map_; }
+  /// The navigation planner (its collision map, last traversable map, dilation degree, wall goal).
+  [[nodiscard]] const navigator<>& planner() const noexcept { return navigator_; }
   /// The subtask automaton (its state, subtasks and status).
   [[nodiscard]] const subtask_automaton& automaton() const noexcept { return automaton_; }
   /// The instruction the episode runs on (parsed or given).
