@@ -165,15 +165,15 @@ int main(int argc, char** argv) {
     std::vector<film::sim::room_size> sizes;
     for (const auto& s : split_list(sizes_arg)) {
       if (s != "small" && s != "large")
-        throw std::invalid_argument("film_search_ablation: --sizes: '" + s + "' is not small or large");
+        throw std::invalid_argument("--sizes: '" + s + "' is not small or large");
       sizes.push_back(s == "small" ? film::sim::room_size::small : film::sim::room_size::large);
     }
     for (const auto& p : policies)
       if (p != "prior" && p != "prior-early" && p != "uniform" && p != "none")
-        throw std::invalid_argument("film_search_ablation: --policies: '" + p +
+        throw std::invalid_argument("--policies: '" + p +
                                     "' is not prior, prior-early, uniform or none");
     if (policies.empty() || sizes.empty() || episodes == 0)
-      throw std::invalid_argument("film_search_ablation: --episodes, --policies and --sizes must not be empty");
+      throw std::invalid_argument("--episodes, --policies and --sizes must not be empty");
     const std::size_t P = policies.size(), S = sizes.size();
     // Index = (k · S + size) · P + policy: paired runs are neighbours, so a partial run stays balanced.
     const auto decode = [&](std::size_t i) {
