@@ -85,3 +85,15 @@ TEST_CASE("import fillers: no box hides a recorded object or covers a receptacle
   CHECK(b->box.hi.y > 0.3);
   CHECK(box_over(s, s.grid.x_of(4), s.grid.z_of(4)) == nullptr);  // the cabinet's front stays open to view
 }
+
+TEST_CASE("import fillers: an object on the floor next to a blocked cell lowers its box but keeps it visible",
+          "[agent][import]") {
+  auto s = grid_scene({{2, 2}});
+  const double x = s.grid.x_of(2), z = s.grid.z_of(2);
+  // A shoe on the free cell next to it, 0.3 m from the blocked cell's centre.
+  s.objects.push_back(film::sim::make_object(film::alfred_class("Boots"), {{x + 0.25, 0.0, z - 0.05}, {x + 0.35, 0.1, z + 0.05}}));
+  film::sim::detail::add_blocked_cell_fillers(s, 0, 0.75, 0, 0.2);
+  const auto* b = box_over(s, x, z);
+  REQUIRE(b != nullptr);
+  CHECK_THAT(b->box.hi.y, Catch::Matchers::WithinAbs(0.15, 1e-9));
+}

@@ -275,14 +275,17 @@ inline bool footprint_contains(const aabb& b, double x, double z, double tol) {
 /// reachable positions leave a cell out because something is there. A blocked cell (not free, on
 /// the grid's extent plus `margin` cells) gets a box over its 0.25 m square, cut back to `clear_m`
 /// from the centres of free 4-neighbours, unless its centre already lies in the footprint of an
-/// imported receptacle or structure. The box stands on the floor; its top is `height_m`, lowered to
-/// the top of any on-top receptacle within 0.25 m and below the bottom of any recorded object
-/// within 0.5 m (so no object is moved, and none is hidden behind a box taller than what it rests
-/// on), and to 0 (no box) within 0.3 m of a receptacle that holds objects inside (a cabinet, drawer
-/// or fridge front stays open to view). Runs of equal boxes along a row are merged. Objects `0 … n_fixed − 1` of `s` are the fixed receptacles, the rest the movable objects.
+/// imported receptacle or structure. The box stands on the floor; its top is `height_m`, lowered
+/// below the bottom of a recorded object over the cell (no box when that is under 0.15 m: nothing
+/// is moved or buried), to the top of any on-top receptacle within 0.25 m and below the bottom of
+/// any recorded object within 0.5 m, but not under 0.15 m for these two (so no object is hidden
+/// behind a box taller than what it rests on, and the cell stays visibly blocked), and to 0 (no
+/// box) within 0.3 m of a receptacle that holds objects inside (a cabinet, drawer or fridge front
+/// stays open to view). Runs of equal boxes along a row are merged. Objects `0 … n_fixed − 1` of `s` are the fixed receptacles, the rest the movable objects.
 inline void add_blocked_cell_fillers(scene& s, std::size_t n_fixed, double height_m, std::size_t margin, double clear_m) {
   const free_grid& g = s.grid;
-  const double half = g.cell_m / 2, near_inside = 0.3, near_object = 0.5, near_receptacle = 0.25;
+  const double half = g.cell_m / 2, near_inside = 0.3, near_object = 0.5, near_receptacle = 0.25,
+               min_top = 0.15;
   const auto m = static_cast<std::int64_t>(margin);
   const auto overlaps = [](const aabb& b, double x0, double x1, double z0, double z1, double gap) {
     return b.lo.x < x1 + gap && b.hi.x > x0 - gap && b.lo.z < z1 + gap && b.hi.z > z0 - gap;
@@ -317,14 +320,15 @@ inline void add_blocked_cell_fillers(scene& s, std::size_t n_fixed, double heigh
       for (std::size_t i = 0; i < s.objects.size() && !covered; ++i) {
         const scene_object& o = s.objects[i];
         if (i >= n_fixed) {
-          if (overlaps(o.box, x0, x1, z0, z1, near_object)) top = std::min(top, o.box.lo.y - 0.01);
+          if (overlaps(o.box, x0, x1, z0, z1, 0.0)) top = std::min(top, o.box.lo.y - 0.01);
+          else if (overlaps(o.box, x0, x1, z0, z1, near_object)) top = std::min(top, std::max(min_top, o.box.lo.y - 0.01));
         } else if (o.holds == holding::inside) {
           if (overlaps(o.box, x0, x1, z0, z1, near_inside)) top = std::min(top, o.box.lo.y);
         } else if (overlaps(o.box, x0, x1, z0, z1, near_receptacle)) {
-          top = std::min(top, o.box.hi.y);
+          top = std::min(top, std::max(min_top, o.box.hi.y));
         }
       }
-      if (covered || top < 0.15 || x1 <= x0 || z1 <= z0) {
+      if (covered || top < min_top || x1 <= x0 || z1 <= z0) {
         flush();
         continue;
       }
