@@ -58,6 +58,7 @@ struct settings {
   std::size_t pictures = 3;
   std::string parser_model;
   bool quiet = false;
+  std::string planner = "film";  // film | film+ (film's two navigation options that are not in FILM)
 };
 
 // One ALFRED episode: a trajectory and the annotation to take the goal sentence from.
@@ -106,6 +107,10 @@ eval_agent make_agent(const settings& s, const std::shared_ptr<const film::stati
   if (s.search == "none") {  // FILM without its semantic search policy (presets::film_alfred_without_policy())
     cfg.use_search_policy = false;
     cfg.planning.semantic_policy = false;
+  }
+  if (s.planner == "film+") {  // not in FILM: docs/planning.md, "Options that are not FILM's"
+    cfg.planning.stg_window_fallback = true;
+    cfg.planning.turn_on_blocked_diagonal = true;
   }
   film::any_depth_estimator depth{film::ground_truth_perception{}};
   film::any_segmenter seg{film::ground_truth_perception{}};
@@ -183,6 +188,10 @@ int main(int argc, char** argv) {
   app.add_option("--pictures", s.pictures, "episodes (of this shard) to draw")->capture_default_str();
   app.add_option("--parser-model", s.parser_model, "instruction parser model (default: data/language/alfred_parser.txt)");
   app.add_flag("--quiet", s.quiet, "no progress bar");
+  app.add_option("--planner", s.planner,
+                 "film = FILM's navigation rules; film+ = with stg_window_fallback and turn_on_blocked_diagonal")
+      ->check(CLI::IsMember({"film", "film+"}))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -247,7 +256,7 @@ int main(int argc, char** argv) {
     acc.add(outcome.results);
     nlohmann::json config{{"suite", s.suite},           {"split", s.split},   {"episodes", count},
                           {"seed", s.seed},             {"perception", s.perception},
-                          {"language", s.language},     {"search", s.search}, {"threads", s.threads},
+                          {"language", s.language},     {"search", s.search}, {"planner", s.planner}, {"threads", s.threads},
                           {"shard", s.shard},           {"elapsed_s", outcome.elapsed_s},
                           {"episodes_per_s", outcome.episodes_per_s()}};
     film::write_report(out_dir / "report.json", acc, config);

@@ -1,6 +1,7 @@
 #include <film/planning.hpp>
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "support/film_catch.hpp"
@@ -81,6 +82,36 @@ TEST_CASE("planning: stop threshold is 11 cells, 7 under heavy dilation; action 
   REQUIRE(film::choose_action(a, 0.0, {45, 50}, cfg) == film::action_kind::rotate_right);
   REQUIRE(film::choose_action(a, 90.0, {55, 55}, cfg) == film::action_kind::move_ahead);  // 45 degrees: not > 45
   REQUIRE(film::choose_action(a, 180.0, {50, 55}, cfg) != film::action_kind::move_ahead);
+}
+
+TEST_CASE("planning: short-term goal keeps the agent's cell in FILM, the window's lowest cell with stg_window_fallback", "[planning]") {
+  // A field far from the goal (no stop) that falls only through a gap off the 9 candidates, toward
+  // the cell (+3, +4) of the agent: every candidate is blocked (+inf) or higher than the agent's cell.
+  const film::cell agent{50, 50};
+  const auto field = [&](film::cell c) {
+    const int dr = c.row - agent.row, dc = c.col - agent.col;
+    if (dr == 0 && dc == 0) return 100.0;
+    if (dr >= 1 && dr <= 3 && dc >= 1 && dc <= 4) return 100.0 - dr - dc;  // the gap, lowest at (+3, +4)
+    return std::abs(dr) + std::abs(dc) == 5 || std::abs(dr) == 5 || std::abs(dc) == 5
+               ? std::numeric_limits<double>::infinity()
+               : 100.0 + std::abs(dr) + std::abs(dc);
+  };
+  film::planning_config cfg;
+  const film::stg_result film_rule = film::short_term_goal(field, agent, 0, 1000.0, cfg);
+  CHECK_FALSE(film_rule.stop);
+  CHECK(film_rule.goal == agent);  // FILM: the centre wins when no candidate is lower
+  cfg.stg_window_fallback = true;
+  const film::stg_result fallback = film::short_term_goal(field, agent, 0, 1000.0, cfg);
+  CHECK_FALSE(fallback.stop);
+  CHECK(fallback.goal == film::cell{53, 54});
+  // A candidate that is lower still wins as in FILM: the fallback only replaces a centre win.
+  const auto with_candidate = [&](film::cell c) { return c == film::cell{55, 55} ? 95.0 : field(c); };  // above the gap's 93
+  CHECK(film::short_term_goal(with_candidate, agent, 0, 1000.0, cfg).goal == film::cell{55, 55});
+  // Near the goal the stop test wins and the goal is untouched.
+  const auto near = [&](film::cell c) { return field(c) - 95.0; };
+  const film::stg_result stop = film::short_term_goal(near, agent, 0, 1000.0, cfg);
+  CHECK(stop.stop);
+  CHECK(stop.goal == agent);
 }
 
 TEST_CASE("planning: goal map uses component centres, cross dilation, and adds back a found region", "[planning]") {

@@ -251,8 +251,9 @@ class navigator {
   double solve(cell agent_p) {
     queries_.clear();
     const auto s = static_cast<std::int32_t>(cfg_.step_size);
-    for (std::int32_t i = -s; i <= s; i += s)
-      for (std::int32_t j = -s; j <= s; j += s) {
+    const std::int32_t q_step = cfg_.stg_window_fallback ? 1 : s;  // the whole window, or the 9 candidates
+    for (std::int32_t i = -s; i <= s; i += q_step)
+      for (std::int32_t j = -s; j <= s; j += q_step) {
         const cell c{agent_p.row + i, agent_p.col + j};
         if (c.row >= 0 && c.col >= 0 && static_cast<std::size_t>(c.row) < prow_ && static_cast<std::size_t>(c.col) < pcol_)
           queries_.push_back(c);

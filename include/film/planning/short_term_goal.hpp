@@ -121,7 +121,9 @@ struct stg_result {
 /// FILM's short-term goal from a distance field: among the 9 candidates of the (2·step+1)² window
 /// around `agent` (the centre, ±step along rows/cols, and the 4 corners), the one minimising
 /// Δ = d − d(agent), candidates with Δ / dist_mask < reject_ratio rejected (set to +1); ties → first
-/// in row-major order. Cells off the grid or unreachable count as `unreachable_value`.
+/// in row-major order. Cells off the grid or unreachable count as `unreachable_value`. With
+/// `planning_config::stg_window_fallback`, a centre win without stop falls back to the window's
+/// lowest-distance cell (ties: first in row-major order).
 /// @param distance callable `double(cell)`: the field (+inf = unreachable or blocked).
 /// @param unreachable_value what FILM fills unreachable cells with (its field max + 1).
 template <class Distance>
@@ -149,6 +151,18 @@ template <class Distance>
         res.goal = c;
       }
     }
+  if (cfg.stg_window_fallback && !res.stop && res.goal == agent) {
+    double lowest = centre;  // the window cell of lowest distance, if any is lower than the agent's
+    for (std::int32_t i = -step; i <= step; ++i)
+      for (std::int32_t j = -step; j <= step; ++j) {
+        const cell c{agent.row + i, agent.col + j};
+        const double v = value(c);
+        if (v < lowest) {
+          lowest = v;
+          res.goal = c;
+        }
+      }
+  }
   return res;
 }
 

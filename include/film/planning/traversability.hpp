@@ -45,6 +45,12 @@ struct planning_config {
   /// ±turn_threshold_deg (a diagonal of the 0.25 m lattice) makes the agent turn toward it instead of
   /// bumping again. FILM's strict `> 45` keeps moving ahead there and can stay stuck (docs/planning.md).
   bool turn_on_blocked_diagonal = false;
+  /// Not in FILM (off by default): when none of the 9 short-term-goal candidates improves on the
+  /// agent's own cell and the stop test fails (the path leaves the 0.25 m lattice through a gap
+  /// between candidates), the cell of lowest distance in the whole (2·step+1)² window becomes the
+  /// short-term goal. FILM keeps the agent's cell as the goal, which makes the action rule turn to
+  /// heading 0° and can loop (docs/planning.md). The navigator then queries the whole window.
+  bool stg_window_fallback = false;
   /// Not a FILM rule, a speed-up with identical decisions (on by default): `navigator` keeps the last
   /// distance field and reuses it when the FMM target is the same, the short-term-goal candidates were
   /// frozen by that solve and no cell whose traversability changed since lies within 2 cells of a cell
