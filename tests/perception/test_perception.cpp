@@ -65,6 +65,18 @@ TEST_CASE("ground_truth_perception: copies depth and maps instances to their cla
   CHECK(film::testing::check_segmenter_conformance(gt, o).empty());
 }
 
+TEST_CASE("ground_truth_perception: an instance without a class (wall, floor) is written as no instance", "[perception]") {
+  auto o = tiled_frame(20, 30, 10, 1.5f);
+  o.instance_classes[1] = -1;  // tile 1 is a wall: an instance id, but no class
+  buffers b(o);
+  film::ground_truth_perception gt;
+  gt.segment(o, b.s(o));
+  CHECK(b.labels[10] == -1);
+  CHECK(b.instances[10] == -1);
+  CHECK(b.instances[5] == o.instance_ids[5]);
+  CHECK(film::testing::check_segmenter_conformance(gt, o).empty());
+}
+
 TEST_CASE("ground_truth_perception: missing side channels and bad shapes are specific errors", "[perception]") {
   auto o = tiled_frame(20, 30, 10, 1.5f);
   buffers b(o);

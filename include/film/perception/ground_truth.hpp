@@ -38,7 +38,9 @@ struct ground_truth_perception {
       for (std::size_t c = 0; c < out.shape[1]; ++c) out(r, c) = in(r, c);
   }
 
-  /// Writes the instance ids and the class of each instance (−1 where there is none).
+  /// Writes the instance ids and the class of each instance (−1 where there is none). Instances whose
+  /// class is −1 (the simulator's walls and floor) are written as instance −1 too, as the Segmenter
+  /// contract asks (no instance without a label).
   /// @throws std::invalid_argument when the observation carries no ground-truth instances, an instance
   /// id has no class in `obs.instance_classes`, or the output shapes are not the frame's.
   void segment(const observation& obs, segmentation_out out) const {
@@ -59,8 +61,9 @@ struct ground_truth_perception {
         if (static_cast<std::size_t>(k) >= n_classes)
           detail::raise<std::invalid_argument>("film::ground_truth_perception::segment(): instance id ", k, " at (", r,
                                                ", ", c, ") has no class (instance_classes has ", n_classes, " entries)");
-        out.labels(r, c) = obs.instance_classes[static_cast<std::size_t>(k)];
-        out.instances(r, c) = k;
+        const class_id label = obs.instance_classes[static_cast<std::size_t>(k)];
+        out.labels(r, c) = label;
+        out.instances(r, c) = label < 0 ? -1 : k;  // walls, floor: no class, so no instance (Segmenter contract)
       }
   }
 };
