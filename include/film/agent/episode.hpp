@@ -161,7 +161,7 @@ episode_result evaluate_sim_episode(const sim::scene& start, Agent& a, std::uint
   r.mode = d.mode;
   r.details = d.details;
   if (const auto f = a.first_goal_found_decision()) r.extra["first_goal_found_decision"] = static_cast<double>(*f);
-  r.extra["first_goal_found"] = a.first_goal_found_decision() ? 1.0 : 0.0;
+  r.extra["first_goal_found"] = first_goal_found(log) ? 1.0 : 0.0;  // the paper's "% 1st Goal Found" (Tables 5-6)
   r.extra["decisions"] = static_cast<double>(a.automaton().state().decisions);
   return r;
 }
