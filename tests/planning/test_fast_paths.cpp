@@ -226,7 +226,8 @@ TEST_CASE("planning: a steady-state navigator decision allocates nothing", "[pla
           nav.next_action(ov, {3.0 + 0.05 * (k % 5), 6.0, 90.0 * (k % 4)}, gv, k % 3 != 0);
       REQUIRE(d.status != film::nav_status::no_goal);
     }
+    const std::size_t allocations = film_test_allocation_count() - before;  // before INFO, which may allocate
     INFO("reuse " << reuse);
-    REQUIRE(film_test_allocation_count() - before == 0);
+    REQUIRE(allocations == 0);
   }
 }
