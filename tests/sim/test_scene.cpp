@@ -97,6 +97,7 @@ TEST_CASE("sim scene json: round trip is exact", "[sim][scene][json]") {
   s.objects[static_cast<std::size_t>(k.fridge)].is_open = true;
   s.heated.push_back(k.potato);
   s.goal.object_sliced = true;
+  s.goal.steps = {"walk to the counter", "pick up the potato"};
   const auto j = sim::scene_to_json(s);
   const sim::scene back = sim::scene_from_json(j, "roundtrip");
   CHECK(back == s);
@@ -110,6 +111,13 @@ TEST_CASE("sim scene json: malformed documents name the source and field", "[sim
     j["objects"][1]["class"] = "Banana";
     CHECK_THROWS_WITH(sim::scene_from_json(j, "k.json"),
                       Contains("k.json") && Contains("/objects/1/class") && Contains("unknown class 'Banana'"));
+  }
+  {
+    auto j = good;
+    j["goal"]["steps"] = nlohmann::json::array({"walk to the sink", 3});
+    CHECK_THROWS_WITH(sim::scene_from_json(j, "k.json"), Contains("/goal/steps/1") && Contains("must be a string"));
+    j["goal"].erase("steps");  // optional: scenes written before steps existed still load
+    CHECK(sim::scene_from_json(j, "k.json").goal.steps.empty());
   }
   {
     auto j = good;

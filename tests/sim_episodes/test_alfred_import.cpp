@@ -86,6 +86,8 @@ TEST_CASE("alfred_import: the start pose, goal and objects come from the traject
   CHECK(ep.start.agent.yaw_deg == init["rotation"].get<int>());
   CHECK(ep.start.agent.horizon_deg == init["horizon"].get<int>());
   CHECK(ep.start.goal.sentence == j["turk_annotations"]["anns"][0]["task_desc"].get<std::string>());
+  CHECK(ep.start.goal.steps == j["turk_annotations"]["anns"][0]["high_descs"].get<std::vector<std::string>>());
+  CHECK(!ep.start.goal.steps.empty());
   CHECK(to_string(ep.start.goal.type) == j["task_type"].get<std::string>());
   CHECK(ep.start.goal.expert_length == j["plan"]["low_actions"].size());
   // Every recorded pose is an object bottom-centred at that position.

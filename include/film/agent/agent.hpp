@@ -26,6 +26,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -115,10 +116,14 @@ class agent {
   /// @param goal_text the goal sentence (parsed with P unless `known` is given).
   /// @param known ground-truth task parameters ("gt language"); nullopt = use the parser.
   /// @param seed seeds the agent's random choices (initial search goal, wall goals).
+  /// @param steps the step-by-step instructions (ALFRED's `high_descs`), read by a
+  ///        StepAwareInstructionParser (FILM's "appended" setting); ignored by a goal-only parser
+  ///        and when `known` is given.
   void begin_episode(const observation& first, std::string_view goal_text,
-                     std::optional<parsed_instruction> known = std::nullopt, std::uint64_t seed = 0) {
+                     std::optional<parsed_instruction> known = std::nullopt, std::uint64_t seed = 0,
+                     std::span<const std::string> steps = {}) {
     rng_.seed(seed);
-    instruction_ = known ? *known : parser_.parse(goal_text);
+    instruction_ = known ? *known : parse_instruction(parser_, goal_text, steps);
     used_parser_ = !known.has_value();
     log_.clear();
     decisions_log_.clear();

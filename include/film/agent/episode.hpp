@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -44,10 +45,11 @@ struct run_options {
 /// is done or the environment ends the episode.
 /// @param goal_text the goal sentence, @param known ground-truth parameters ("gt language") or nullopt.
 /// @param seed the agent's seed for this episode.
+/// @param steps the step-by-step instructions given to the agent's parser (agent::begin_episode()).
 template <class E, class Agent>
   requires(check_environment<E>())
 episode_trace run_episode(E& env, Agent& a, std::string_view goal_text, std::optional<parsed_instruction> known,
-                          std::uint64_t seed, const run_options& opt = {}) {
+                          std::uint64_t seed, const run_options& opt = {}, std::span<const std::string> steps = {}) {
   episode_trace t;
   observation first = env.reset();
   if (opt.setup_look_down) {
@@ -56,7 +58,7 @@ episode_trace run_episode(E& env, Agent& a, std::string_view goal_text, std::opt
     if (!r.success) ++t.env_failures;
     first = std::move(r.obs);
   }
-  a.begin_episode(first, goal_text, std::move(known), seed);
+  a.begin_episode(first, goal_text, std::move(known), seed, steps);
   while (!a.done() && t.steps < opt.max_steps) {
     const action act = a.act();
     if (act.kind == action_kind::stop) break;
@@ -76,6 +78,7 @@ episode_trace run_episode(E& env, Agent& a, std::string_view goal_text, std::opt
 /// Options of evaluate_sim_episode().
 struct sim_episode_options {
   bool ground_truth_language = true;  ///< give the agent the episode's pddl parameters (else: its parser)
+  bool step_instructions = false;     ///< give the parser the goal's step-by-step instructions too (goal_spec::steps)
   run_options run;                    ///< episode loop options
   sim::simulator_options simulator;   ///< the simulator's options
   error_mode_rules rules;             ///< error-mode thresholds
@@ -131,7 +134,8 @@ episode_result evaluate_sim_episode(const sim::scene& start, Agent& a, std::uint
   sim::simulator env(start, opt.simulator);
   const auto gt = instruction_of(start.goal);
   const episode_trace t =
-      run_episode(env, a, start.goal.sentence, opt.ground_truth_language ? std::optional(gt) : std::nullopt, seed, opt.run);
+      run_episode(env, a, start.goal.sentence, opt.ground_truth_language ? std::optional(gt) : std::nullopt, seed, opt.run,
+                  opt.step_instructions ? std::span<const std::string>(start.goal.steps) : std::span<const std::string>{});
   const sim::goal_status g = env.goals();
   episode_result r;
   r.id = start.goal.task_id.empty() ? start.name : start.goal.task_id;

@@ -8,6 +8,8 @@
 
 #include <cstddef>
 #include <memory>
+#include <span>
+#include <string>
 #include <string_view>
 #include <type_traits>
 #include <utility>
@@ -81,16 +83,23 @@ class any_instruction_parser {
       : self_(std::make_unique<model<std::remove_cvref_t<T>>>(std::forward<T>(backend))) {}
   /// Forwards to the wrapped backend.
   parsed_instruction parse(std::string_view goal) { return self_->parse(goal); }
+  /// Forwards goal and steps to a StepAwareInstructionParser; a goal-only backend ignores `steps`
+  /// (film::parse_instruction()).
+  parsed_instruction parse(std::string_view goal, std::span<const std::string> steps) { return self_->parse(goal, steps); }
 
  private:
   struct concept_t {
     virtual ~concept_t() = default;
     virtual parsed_instruction parse(std::string_view) = 0;
+    virtual parsed_instruction parse(std::string_view, std::span<const std::string>) = 0;
   };
   template <class T>
   struct model final : concept_t {
     explicit model(T b) : backend(std::move(b)) {}
     parsed_instruction parse(std::string_view goal) override { return backend.parse(goal); }
+    parsed_instruction parse(std::string_view goal, std::span<const std::string> steps) override {
+      return parse_instruction(backend, goal, steps);
+    }
     T backend;
   };
   std::unique_ptr<concept_t> self_;
@@ -154,7 +163,7 @@ class any_environment {
 
 static_assert(DepthEstimator<any_depth_estimator>);
 static_assert(Segmenter<any_segmenter>);
-static_assert(InstructionParser<any_instruction_parser>);
+static_assert(StepAwareInstructionParser<any_instruction_parser>);
 static_assert(SearchPolicy<any_search_policy<8>>);
 static_assert(Environment<any_environment>);
 

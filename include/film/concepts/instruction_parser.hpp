@@ -3,6 +3,8 @@
 #pragma once
 
 #include <concepts>
+#include <span>
+#include <string>
 #include <string_view>
 
 #include <film/config.hpp>
@@ -16,6 +18,11 @@ template <class T>
 concept has_parse = requires(T& p, std::string_view goal) {
   { p.parse(goal) } -> std::same_as<parsed_instruction>;
 };
+/// `p.parse(goal, steps)` → film::parsed_instruction.
+template <class T>
+concept has_parse_with_steps = requires(T& p, std::string_view goal, std::span<const std::string> steps) {
+  { p.parse(goal, steps) } -> std::same_as<parsed_instruction>;
+};
 }  // namespace detail
 
 /// An instruction parser: `film::parsed_instruction parse(std::string_view goal_text)`.
@@ -24,5 +31,23 @@ concept has_parse = requires(T& p, std::string_view goal) {
 /// non-ASCII): it returns a low-confidence parse instead. Called once per episode.
 template <class T>
 concept InstructionParser = detail::has_parse<T>;
+
+/// An InstructionParser that also reads ALFRED's step-by-step instructions (`high_descs`, FILM's
+/// "appended" setting, FILM_SPEC §4.2): `parsed_instruction parse(std::string_view goal,
+/// std::span<const std::string> steps)`. Contract as InstructionParser; with empty `steps` it must
+/// return what `parse(goal)` returns.
+template <class T>
+concept StepAwareInstructionParser = InstructionParser<T> && detail::has_parse_with_steps<T>;
+
+/// Parses an episode's instructions with `p`: goal and steps when `p` reads steps and `steps` is not
+/// empty, else the goal alone (a goal-only parser simply ignores the steps).
+/// @param goal the goal sentence, @param steps the step-by-step instructions (may be empty).
+template <InstructionParser P>
+[[nodiscard]] parsed_instruction parse_instruction(P& p, std::string_view goal, std::span<const std::string> steps) {
+  if constexpr (StepAwareInstructionParser<P>) {
+    if (!steps.empty()) return p.parse(goal, steps);
+  }
+  return p.parse(goal);
+}
 
 FILM_END_NAMESPACE

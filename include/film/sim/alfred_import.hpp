@@ -23,7 +23,7 @@
 ///   rests on or lies in, by geometry.
 /// - **state**: `object_toggles` (isOn per class), `dirty_and_empty` (dirtyable objects start dirty).
 /// - **agent**: `init_action` (x, z, rotation, horizon); **goal**: `task_type`, `pddl_params`,
-///   the first annotation's `task_desc`, expert length = `plan.low_actions` size.
+///   the chosen annotation's `task_desc` and `high_descs` (step-by-step instructions, optional), expert length = `plan.low_actions` size.
 ///
 /// Requires nlohmann_json and xtensor's xnpy (both used by film's tools and tests).
 #pragma once
@@ -398,7 +398,15 @@ inline void add_blocked_cell_fillers(scene& s, std::size_t n_fixed, double heigh
     const auto& anns = rd.array(rd.at(doc, "", "turk_annotations"), "turk_annotations", "anns");
     if (anns.empty()) rd.fail("turk_annotations.anns", "is empty");
     const std::size_t k = std::min(opt.annotation, anns.size() - 1);
-    goal.sentence = rd.string(anns[k], "turk_annotations.anns[" + std::to_string(k) + "]", "task_desc");
+    const std::string ann = "turk_annotations.anns[" + std::to_string(k) + "]";
+    goal.sentence = rd.string(anns[k], ann, "task_desc");
+    if (anns[k].is_object() && anns[k].contains("high_descs")) {
+      const auto& steps = rd.array(anns[k], ann, "high_descs");
+      for (std::size_t i = 0; i < steps.size(); ++i) {
+        if (!steps[i].is_string()) rd.fail(ann + ".high_descs[" + std::to_string(i) + "]", "must be a string");
+        goal.steps.push_back(steps[i].get<std::string>());
+      }
+    }
   }
 
   // --- expert actions ---

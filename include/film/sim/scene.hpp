@@ -207,7 +207,8 @@ inline constexpr double visibility_distance_m = 1.5;
 /// ALFRED's grid step, metres.
 inline constexpr double step_size_m = 0.25;
 
-/// The episode's goal: ALFRED's task type and `pddl_params`, the goal sentence and the expert length.
+/// The episode's goal: ALFRED's task type and `pddl_params`, the goal sentence (and step-by-step
+/// instructions when known) and the expert length.
 struct goal_spec {
   task_type type = task_type::pick_and_place_simple; ///< task type
   class_id object_target = no_class;  ///< the object class (unsliced, as in pddl_params)
@@ -216,6 +217,7 @@ struct goal_spec {
   class_id toggle_target = no_class;  ///< the lamp class (look_at_obj_in_light)
   bool object_sliced = false;         ///< the object must be sliced
   std::string sentence;               ///< the goal instruction (ALFRED's task_desc)
+  std::vector<std::string> steps;     ///< the step-by-step instructions (ALFRED's high_descs); may be empty
   std::size_t expert_length = 0;      ///< L*: number of expert low-level actions (FILM_SPEC §6.6)
   std::string task_id;                ///< free identifier (ALFRED's task path, or "gen-<seed>")
   friend bool operator==(const goal_spec&, const goal_spec&) = default;

@@ -15,7 +15,7 @@
 ///  "camera": {"width": 300, "height": 300, "hfov": 60},
 ///  "goal": {"task_type": "pick_and_place_simple", "object_target": "Apple", "parent_target": "Fridge",
 ///           "mrecep_target": null, "toggle_target": null, "object_sliced": false, "sentence": "...",
-///           "expert_length": 42, "task_id": "..."},
+///           "steps": ["..."] (optional), "expert_length": 42, "task_id": "..."},
 ///  "cleaned": [ids], "heated": [ids], "cooled": [ids]}
 /// ```
 /// Requires nlohmann_json (linked by film's tests and tools; users link it themselves).
@@ -197,6 +197,7 @@ struct json_reader {
                {"toggle_target", detail::class_or_null(s.goal.toggle_target)},
                {"object_sliced", s.goal.object_sliced},
                {"sentence", s.goal.sentence},
+               {"steps", s.goal.steps},
                {"expert_length", s.goal.expert_length},
                {"task_id", s.goal.task_id}};
   j["cleaned"] = detail::ids_of(s, s.cleaned);
@@ -311,6 +312,13 @@ struct json_reader {
   s.goal.toggle_target = rd.cls(rd.at(gl, "/goal", "toggle_target"), "/goal/toggle_target", true);
   s.goal.object_sliced = rd.boolean(gl, "/goal", "object_sliced", false);
   s.goal.sentence = rd.string(gl, "/goal", "sentence");
+  if (const auto it = gl.find("steps"); it != gl.end()) {
+    if (!it->is_array()) rd.fail("/goal/steps", "must be an array of strings");
+    for (std::size_t k = 0; k < it->size(); ++k) {
+      if (!(*it)[k].is_string()) rd.fail("/goal/steps/" + std::to_string(k), "must be a string");
+      s.goal.steps.push_back((*it)[k].get<std::string>());
+    }
+  }
   const long long el = rd.integer(gl, "/goal", "expert_length");
   if (el < 0) rd.fail("/goal/expert_length", "must be >= 0");
   s.goal.expert_length = static_cast<std::size_t>(el);
