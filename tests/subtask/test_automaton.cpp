@@ -584,3 +584,60 @@ TEST_CASE("automaton: reason names", "[subtask]") {
   CHECK(film::to_string(decision_reason::consecutive_retry) == "consecutive_retry");
   CHECK(film::to_string(episode_status::failure_limit) == "failure_limit");
 }
+
+namespace {
+// A caution Put whose target stays visible off-centre whichever way the agent faces, with both
+// side steps blocked (as next to a wall in a corner): FILM's approach loops side step, rotate back.
+void blocked_both_sides(driver& d) {
+  d.f.target_on_map = true;
+  d.f.plan = planner_advice::reached_target;
+  d.f.ahead_free = false;
+  d.f.target = visible_at(260);
+}
+}  // namespace
+
+TEST_CASE("automaton: with both side steps blocked FILM's approach never executes the caution interaction", "[subtask]") {
+  driver d({st("CounterTop", action_kind::put_object, true)});
+  blocked_both_sides(d);
+  for (int i = 0; i < 60; ++i) {
+    const auto s = d.act();
+    REQUIRE(s.act.kind != action_kind::put_object);
+    CHECK(s.reason != decision_reason::move_until_visible);  // the target is visible all along
+  }
+  CHECK(d.a.state().failed_side_steps > 10);
+}
+
+TEST_CASE("automaton: waive_centring_after_failed_side_steps executes off-centre after two failed side steps", "[subtask]") {
+  film::automaton_config c;
+  c.waive_centring_after_failed_side_steps = 2;
+  driver d({st("CounterTop", action_kind::put_object, true)}, c);
+  blocked_both_sides(d);
+  // Side step right: rotate, blocked no-op, rotate back; still off-centre: no execution yet.
+  CHECK(d.run(3) == strings{"RotateRight_90", "LookDown_0", "RotateLeft_90"});
+  CHECK(d.a.state().failed_side_steps == 1);
+  // b. rotate back toward the failed step; then the target (off-centre left now) gets a left side step.
+  CHECK(d.act().reason == decision_reason::rotate_back);
+  d.f.target = visible_at(40);
+  CHECK(d.run(3) == strings{"RotateLeft_90", "LookDown_0", "RotateRight_90"});
+  CHECK(d.a.state().failed_side_steps == 2);
+  // The second failed side step waives centring: the off-centre target is put on at once.
+  const auto s = d.act();
+  CHECK(s.act.kind == action_kind::put_object);
+  CHECK(s.reason == decision_reason::interact);
+}
+
+TEST_CASE("automaton: a successful side step resets the failed-side-step count", "[subtask]") {
+  film::automaton_config c;
+  c.waive_centring_after_failed_side_steps = 2;
+  driver d({st("CounterTop", action_kind::put_object, true)}, c);
+  blocked_both_sides(d);
+  d.run(3);  // failed right step
+  CHECK(d.a.state().failed_side_steps == 1);
+  CHECK(d.act().reason == decision_reason::rotate_back);
+  d.f.ahead_free = true;
+  d.f.target = visible_at(40);
+  CHECK(d.run(3) == strings{"RotateLeft_90", "MoveAhead_25", "RotateRight_90"});
+  CHECK(d.a.state().failed_side_steps == 0);
+  d.f.ahead_free = false;
+  CHECK(d.act().reason == decision_reason::side_step);  // still off-centre: no execution
+}

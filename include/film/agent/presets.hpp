@@ -82,6 +82,15 @@ namespace presets {
   return c;
 }
 
+/// Turns on film's options that are not FILM's rules (`film_eval --planner film+`; all off in
+/// film_alfred()): the planner's `stg_window_fallback` and `turn_on_blocked_diagonal`
+/// (docs/planning.md) and the automaton's `waive_centring_after_failed_side_steps` = 2 (docs/subtask.md).
+inline void enable_film_plus(agent_config& c) {
+  c.planning.stg_window_fallback = true;
+  c.planning.turn_on_blocked_diagonal = true;
+  c.automaton.waive_centring_after_failed_side_steps = 2;
+}
+
 }  // namespace presets
 
 FILM_END_NAMESPACE

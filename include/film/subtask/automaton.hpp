@@ -138,6 +138,12 @@ struct automaton_config {
   bool use_caution_pointers = true;           ///< caution subtasks need stop + centred, §4.3 and §5.1
   bool consecutive_interactions = true;       ///< FILM_SPEC §4.4
   bool retry_pickup_with_put_mask = true;     ///< a failed consecutive PickupObject is retried once with the put mask, §4.4
+  /// Not in FILM (0 = off, FILM's rule): after this many consecutive failed side steps for the
+  /// current subtask, the execute flag at the end of the next failed side step is evaluated without
+  /// the centring requirement (as after an "opposite" side step, §5.1 c). With both sides blocked,
+  /// FILM's approach repeats side step → fail → rotate back → side step the other way until the step
+  /// limit: the rotate-back decision pushes no side-step entry, so the L,R,L rule never fires.
+  std::size_t waive_centring_after_failed_side_steps = 0;
 };
 
 /// What the agent knows at a decision, about the current goal class (target_class()) in the
@@ -201,6 +207,7 @@ struct automaton_state {
   bool opposite_side_step = false;           ///< the current side step is an "opposite" one (`opp_side_step`)
   std::array<side_step_entry, 3> last_side_steps{};  ///< most recent first (`last_three_sidesteps`)
   side rotated_after_side_step = side::none; ///< the previous decision rotated back this way (`rotate_aftersidestep`)
+  std::size_t failed_side_steps = 0;         ///< consecutive failed side steps for this subtask (not in FILM)
   int look_down_up_left_phase = 0;           ///< 0 none, 1 = B next, 2 = C next (`lookDownUpLeft_count`)
   std::size_t look_down_up_left_used = 0;    ///< routines used for the current search goal (`action_5_count`)
   std::size_t move_until_visible_order = 0;  ///< MoveUntilVisible counter (`move_until_visible_order`)
@@ -456,7 +463,9 @@ class subtask_automaton {
       s_.side_step_phase = 0;
       scratch_.side_stepped = s_.side_step_dir;
       s_.evaluate_execute = true;
-      s_.evaluate_without_centring = s_.opposite_side_step;
+      s_.failed_side_steps = s_.side_step_success ? 0 : s_.failed_side_steps + 1;
+      const std::size_t waive_after = cfg_.waive_centring_after_failed_side_steps;
+      s_.evaluate_without_centring = s_.opposite_side_step || (waive_after > 0 && s_.failed_side_steps >= waive_after);
       return;
     }
     if (s_.look_down_up_left_phase == 1) {  // §5.5 LookDownUpLeft B
@@ -724,6 +733,7 @@ class subtask_automaton {
     s_.stop_output = false;
     s_.look_around_in_cycle = 0;
     s_.look_around_cycles = 0;
+    s_.failed_side_steps = 0;
     s_.execute = false;
     s_.evaluate_execute = false;
     if (off_deg(cfg_.navigation_horizon_deg) && !s_.consecutive) {
