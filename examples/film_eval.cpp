@@ -108,10 +108,7 @@ eval_agent make_agent(const settings& s, const std::shared_ptr<const film::stati
     cfg.use_search_policy = false;
     cfg.planning.semantic_policy = false;
   }
-  if (s.planner == "film+") {  // not in FILM: docs/planning.md, "Options that are not FILM's"
-    cfg.planning.stg_window_fallback = true;
-    cfg.planning.turn_on_blocked_diagonal = true;
-  }
+  if (s.planner == "film+") film::presets::enable_film_plus(cfg);  // not in FILM: docs/planning.md, docs/subtask.md
   film::any_depth_estimator depth{film::ground_truth_perception{}};
   film::any_segmenter seg{film::ground_truth_perception{}};
   if (s.perception == "degraded") {
@@ -189,7 +186,7 @@ int main(int argc, char** argv) {
   app.add_option("--parser-model", s.parser_model, "instruction parser model (default: data/language/alfred_parser.txt)");
   app.add_flag("--quiet", s.quiet, "no progress bar");
   app.add_option("--planner", s.planner,
-                 "film = FILM's navigation rules; film+ = with stg_window_fallback and turn_on_blocked_diagonal")
+                 "film = FILM's navigation rules; film+ = with film's options (presets::enable_film_plus)")
       ->check(CLI::IsMember({"film", "film+"}))
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
