@@ -48,7 +48,6 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -134,25 +133,24 @@ void write_bars(const fs::path& file, const std::vector<std::vector<group>>& g, 
   film::write_png(file, film::make_view(static_cast<const std::uint8_t*>(img.data()), H, W, std::size_t{3}));
 }
 
-std::vector<std::string> split_list(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   std::size_t episodes = 100, threads = 2;
   std::uint64_t seed = 1;
-  std::string policies_arg = "prior,none", sizes_arg = "small,large", out = "out/search_ablation";
+  std::vector<std::string> policies{"prior", "none"}, size_names{"small", "large"};
+  std::string out = "out/search_ablation";
   bool fresh = false, quiet = false;
   CLI::App app{"film_search_ablation: SR and % 1st Goal Found with and without the search policy, by room size"};
   app.add_option("--episodes", episodes, "episodes per room size (every policy runs the same ones)")->capture_default_str();
-  app.add_option("--policies", policies_arg, "comma list of prior | prior-early | uniform | none")->capture_default_str();
-  app.add_option("--sizes", sizes_arg, "comma list of small | large")->capture_default_str();
+  app.add_option("--policies", policies, "comma list of prior | prior-early | uniform | none")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"prior", "prior-early", "uniform", "none"}))
+      ->capture_default_str();
+  app.add_option("--sizes", size_names, "comma list of small | large")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"small", "large"}))
+      ->capture_default_str();
   app.add_option("--seed", seed, "run seed")->capture_default_str();
   app.add_option("--threads", threads, "worker threads")->capture_default_str();
   app.add_option("--out", out, "output folder")->capture_default_str();
@@ -161,17 +159,9 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    const auto policies = split_list(policies_arg);
     std::vector<film::sim::room_size> sizes;
-    for (const auto& s : split_list(sizes_arg)) {
-      if (s != "small" && s != "large")
-        throw std::invalid_argument("--sizes: '" + s + "' is not small or large");
-      sizes.push_back(s == "small" ? film::sim::room_size::small : film::sim::room_size::large);
-    }
-    for (const auto& p : policies)
-      if (p != "prior" && p != "prior-early" && p != "uniform" && p != "none")
-        throw std::invalid_argument("--policies: '" + p +
-                                    "' is not prior, prior-early, uniform or none");
+    for (const auto& name : size_names)
+      sizes.push_back(name == "small" ? film::sim::room_size::small : film::sim::room_size::large);
     if (policies.empty() || sizes.empty() || episodes == 0)
       throw std::invalid_argument("--episodes, --policies and --sizes must not be empty");
     const std::size_t P = policies.size(), S = sizes.size();
@@ -245,7 +235,7 @@ int main(int argc, char** argv) {
     }
 
     nlohmann::json j;
-    j["config"] = {{"suite", "procedural"}, {"episodes_per_size", episodes}, {"policies", policies}, {"sizes", sizes_arg},
+    j["config"] = {{"suite", "procedural"}, {"episodes_per_size", episodes}, {"policies", policies}, {"sizes", size_names},
                    {"seed", seed}, {"threads", threads}, {"perception", "gt"}, {"language", "gt"},
                    {"elapsed_s", run.elapsed_s}, {"ran", run.ran}, {"resumed", run.resumed},
                    {"first_goal_found", "film::first_goal_found(episode_log): a subtask-0 decision had its target on "
