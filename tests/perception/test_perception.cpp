@@ -129,6 +129,31 @@ TEST_CASE("degraded_perception: depth noise has sigma = base + per_m * depth", "
   }
 }
 
+TEST_CASE("degraded_perception: the noise of neighbouring pixels is uncorrelated (both Box-Muller halves are used)", "[perception]") {
+  const auto seed = film::testing::test_seed(12);
+  INFO("seed " << seed);
+  auto cfg = all_off();
+  cfg.depth_noise_base_m = 0.05;
+  cfg.seed = seed;
+  film::degraded_perception deg(cfg);
+  const auto o = tiled_frame(300, 300, 300, 2.0f);
+  buffers b(o);
+  deg.estimate_depth(o, b.d(o));
+  // Pixels are drawn in row-major order, so pixels 2k and 2k + 1 share one Box-Muller pair.
+  double sxy = 0, sxx = 0, syy = 0;
+  for (std::size_t i = 0; i + 1 < b.depth.size(); i += 2) {
+    const double x = b.depth[i] - 2.0, y = b.depth[i + 1] - 2.0;
+    sxy += x * y;
+    sxx += x * x;
+    syy += y * y;
+  }
+  const double pairs = static_cast<double>(b.depth.size() / 2);
+  const double corr = sxy / std::sqrt(sxx * syy);
+  CHECK(std::abs(corr) < 5.0 / std::sqrt(pairs));
+  CHECK(std::abs(std::sqrt(sxx / pairs) - 0.05) < 0.02 * 0.05);  // the cos half has sigma 0.05
+  CHECK(std::abs(std::sqrt(syy / pairs) - 0.05) < 0.02 * 0.05);  // the sin half too
+}
+
 TEST_CASE("degraded_perception: dropout and range limit produce NaN", "[perception]") {
   auto cfg = all_off();
   cfg.depth_dropout = 0.25;

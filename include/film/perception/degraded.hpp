@@ -151,10 +151,20 @@ class degraded_perception {
   }
 
  private:
-  double normal() {  // Box–Muller on film::rng: identical on every platform
+  // Box–Muller on film::rng: identical on every platform. Each pair of uniforms gives two
+  // independent normals (cos and sin); the second is kept for the next call, which halves the
+  // uniforms and transcendental calls per frame (the per-pixel noise dominated a frame's cost).
+  double normal() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
     const double u1 = 1.0 - uniform_unit(gen_);
     const double u2 = uniform_unit(gen_);
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+    const double radius = std::sqrt(-2.0 * std::log(u1)), angle = 2.0 * std::numbers::pi * u2;
+    spare_ = radius * std::sin(angle);
+    has_spare_ = true;
+    return radius * std::cos(angle);
   }
   [[nodiscard]] static class_id confused(class_id truth, std::uint64_t pick) {
     const auto small = film_small_objects();
@@ -172,6 +182,8 @@ class degraded_perception {
 
   degraded_perception_config cfg_;
   rng gen_;
+  double spare_ = 0.0;     // the second normal of the last Box–Muller pair
+  bool has_spare_ = false; // spare_ is unused
   std::vector<std::size_t> pixels_;
   std::vector<double> nearest_m_;
   std::vector<std::uint8_t> keep_;
