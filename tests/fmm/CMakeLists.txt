@@ -1,4 +1,4 @@
-film_add_test(film_test_fmm SOURCES test_fast_marching.cpp test_no_alloc.cpp)
+film_add_test(film_test_fmm SOURCES test_fast_marching.cpp test_no_alloc.cpp test_queue.cpp)
 
 # scikit-fmm as the oracle of film_fmm on synthetic grids and every ALFRED floor plan (exit 77 = skipped
 # when python3-scikit-fmm is missing; the floor plans need FILM_ALFRED_DATA).

@@ -10,6 +10,7 @@
 /// agree with scikit-fmm to rounding; tests/fmm/skfmm_oracle.py checks this on real floor plans.
 #pragma once
 
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -273,7 +274,7 @@ struct fmm_core {
   /// `fmm_marcher::march` with raw pointers, closed-form updates and no recomputation of a
   /// neighbour whose upwind stencil did not change. Values are final in the same sense as
   /// `march` with this queue (each cell freezes at most one bucket early).
-  template <int Order>
+  template <int Order, bool Heuristic>
   static fmm_status fast_march(fmm_marcher<Queue, Order, false>& m, std::size_t& frozen, std::size_t queries_left,
                                double& max_value) noexcept {
     auto& ws = m.ws;
@@ -294,7 +295,7 @@ struct fmm_core {
     const double h = m.opt.dx;  // unit speed: one cell edge costs dx
     const double two_h2 = 2.0 * h * h;
     const double cap = m.opt.max_distance;
-    const bool heuristic = m.heuristic;
+    constexpr bool heuristic = Heuristic;  // a template parameter: no dead row/col arithmetic
     const auto fv = [st, d](std::ptrdiff_t i) noexcept { return st[i] == fmm_frozen ? d[i] : inf; };
     // First order from the smaller frozen neighbour per axis (inf = none): the quadratic's root
     // in closed form, or the one-axis value when the other axis is too far behind to be upwind.
@@ -358,10 +359,14 @@ struct fmm_core {
       }
     };
     const auto key = [&](double v, std::int64_t r, std::int64_t c) noexcept {
-      if (!heuristic) return v;
-      const std::int64_t dr = r < m.q_rmin ? m.q_rmin - r : (r > m.q_rmax ? r - m.q_rmax : 0);
-      const std::int64_t dc = c < m.q_cmin ? m.q_cmin - c : (c > m.q_cmax ? c - m.q_cmax : 0);
-      return v + m.h_scale * std::sqrt(static_cast<double>(dr * dr + dc * dc));
+      if constexpr (!heuristic) {
+        (void)r, (void)c;
+        return v;
+      } else {
+        const std::int64_t dr = r < m.q_rmin ? m.q_rmin - r : (r > m.q_rmax ? r - m.q_rmax : 0);
+        const std::int64_t dc = c < m.q_cmin ? m.q_cmin - c : (c > m.q_cmax ? c - m.q_cmax : 0);
+        return v + m.h_scale * std::sqrt(static_cast<double>(dr * dr + dc * dc));
+      }
     };
     const auto lower = [&](std::ptrdiff_t n, double dn, std::int64_t r, std::int64_t c) noexcept {
       if (dn < d[n]) {  // the untidy queue never raises a tentative value (see `relax`)
@@ -382,7 +387,7 @@ struct fmm_core {
       if (vg > max_value) max_value = vg;
       if (qm[p] != 0 && --queries_left == 0) return fmm_status::queries_frozen;
       std::int64_t r = 0, c = 0;
-      if (heuristic) {
+      if constexpr (heuristic) {
         r = static_cast<std::int64_t>(p / ws.stride_) - static_cast<std::int64_t>(fmm_border);
         c = static_cast<std::int64_t>(p % ws.stride_) - static_cast<std::int64_t>(fmm_border);
       }
@@ -548,7 +553,8 @@ static fmm_result run(const fmm_problem& pb, const fmm_options& opt, fmm_workspa
       res.status = fmm_status::queries_frozen;
     } else if constexpr (!Queue::exact && !Speed && requires(Queue& qq) { qq.commit(qq.cursor()); }) {
       res.status = pb.phi.data == nullptr && !opt.skfmm_rule
-                       ? fast_march<Order>(m, frozen, queries_left - already, max_value)
+                       ? (opt.heuristic ? fast_march<Order, true>(m, frozen, queries_left - already, max_value)
+                                        : fast_march<Order, false>(m, frozen, queries_left - already, max_value))
                        : m.march(frozen, queries_left - already, max_value);
     } else {
       res.status = m.march(frozen, queries_left - already, max_value);
@@ -659,12 +665,16 @@ static fmm_result solve(const fmm_problem& problem, const fmm_options& options, 
     constexpr double inf = std::numeric_limits<double>::infinity();
     for (std::size_t r = 0; r < rows; ++r) {
       const std::size_t p0 = ws.index(r, 0);
-      const std::uint8_t* srow = st + p0;
-      const double* drow = ws.dist_.data() + p0;
+      const std::uint8_t* FILM_RESTRICT srow = st + p0;
+      const double* FILM_RESTRICT drow = ws.dist_.data() + p0;
       double* FILM_RESTRICT o = out.data + static_cast<std::ptrdiff_t>(r) * out.strides[0];
       const std::ptrdiff_t os = out.strides[1];
-      if (os == 1) {  // contiguous rows: a vectorisable pass
-        for (std::size_t c = 0; c < cols; ++c) o[c] = srow[c] == detail::fmm_frozen ? drow[c] : inf;
+      if (os == 1) {  // contiguous rows: a branch-free select on the bits (gcc vectorises it)
+        constexpr std::uint64_t inf_bits = std::bit_cast<std::uint64_t>(inf);
+        for (std::size_t c = 0; c < cols; ++c) {
+          const std::uint64_t keep = std::uint64_t{0} - static_cast<std::uint64_t>(srow[c] == detail::fmm_frozen);
+          o[c] = std::bit_cast<double>((std::bit_cast<std::uint64_t>(drow[c]) & keep) | (inf_bits & ~keep));
+        }
       } else {
         for (std::size_t c = 0; c < cols; ++c)
           o[static_cast<std::ptrdiff_t>(c) * os] = srow[c] == detail::fmm_frozen ? drow[c] : inf;

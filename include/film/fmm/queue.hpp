@@ -9,6 +9,7 @@
 /// ever before, so a reused workspace allocates nothing in steady state.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -111,13 +112,22 @@ class binary_heap_queue {
 
 /// The untidy priority queue of Yatziv, Bartesaghi and Sapiro (2006, "O(N) implementation of the
 /// fast marching algorithm", J. Comput. Phys. 212): a circular array of buckets of width
-/// `key_step / buckets_per_step`, each an intrusive doubly linked list. Every operation is O(1).
+/// `key_step / BucketsPerStep`, each a singly linked LIFO list of entries with lazy deletion.
+/// Every operation is O(1) amortised.
+///
+/// Moving a cell to a lower bucket pushes a new entry and leaves the old one behind (no unlink, no
+/// back pointers); each queued cell remembers the ring slot of its newest entry, and `pop` drops
+/// entries that do not match it. Entries live in one pool of `cells + cells / 4 + ring size`
+/// slots, recycled through a free list; when the pool runs out, the ring is compacted (stale
+/// entries dropped), which leaves at most one entry per queued cell, so the pool never grows
+/// beyond its size at `reset` and a reused queue allocates nothing.
 ///
 /// Cells whose keys fall in the same bucket come out in arbitrary (LIFO) order, so the solver may
 /// freeze a cell up to one bucket width early; the resulting distance error is O(bucket width) and
 /// is measured against scikit-fmm in tests/fmm and docs/fmm.md. A key beyond the ring's span (more
 /// than `span_steps` key steps above the current bucket) is clamped into the last bucket of the
-/// ring; keys below the current bucket go into the current bucket.
+/// ring; keys below the current bucket go into the current bucket. Keys are only ever lowered by
+/// `update` in the solver (a raised key would also work: the cell simply moves).
 /// @tparam BucketsPerStep buckets per key step (the largest key increase of one freeze, e.g. one
 ///   cell edge divided by the slowest speed). Larger is more exact and scans more empty buckets.
 template <std::size_t BucketsPerStep = 32>
@@ -129,62 +139,97 @@ class basic_untidy_queue {
   static constexpr bool exact = false;
   /// The ring spans this many key steps ahead of the current bucket.
   static constexpr std::size_t span_steps = 4;
-
-  /// Empties the queue for cell indices `< cells`; bucket width = `key_step / BucketsPerStep`.
-  /// @pre key_step > 0 and finite.
-  void reset(std::size_t cells, double key_step) {
-    if (node_.size() < cells) node_.resize(cells);
+  /// Number of buckets in the ring (a power of two; one slot stays free behind the current one).
+  static constexpr std::size_t ring_size = [] {
     std::size_t want = 1;
     while (want < BucketsPerStep * span_steps + 2) want *= 2;
-    if (head_.size() != want) head_.assign(want, nil);
-    else
-      for (auto& h : head_) h = nil;  // cheap: a few hundred entries
-    mask_ = want - 1;
+    return want;
+  }();
+  static_assert(ring_size < 0xFFFF, "film::basic_untidy_queue: too many buckets for 16-bit slots");
+  /// "No entry" in the bucket lists and the free list.
+  static constexpr std::uint32_t nil = std::numeric_limits<std::uint32_t>::max();
+  /// Slot of a cell that is not queued.
+  static constexpr std::uint16_t no_slot = 0xFFFF;
+
+  /// One bucket-list entry: the cell and the next entry of the same bucket (or of the free list).
+  struct entry {
+    std::uint32_t cell;
+    std::uint32_t next;
+  };
+
+  /// Empties the queue for cell indices `< cells`; bucket width = `key_step / BucketsPerStep`.
+  /// Allocates only when `cells` exceeds every earlier call; otherwise O(entries left queued).
+  /// @pre key_step > 0 and finite.
+  void reset(std::size_t cells, double key_step) {
+    if (slot_.size() < cells) {
+      slot_.assign(cells, no_slot);
+      const std::size_t cap = cells + cells / 4 + ring_size;
+      capacity_ = static_cast<std::uint32_t>(cap < nil ? cap : nil - 1);
+      pool_.resize(capacity_);
+      used_ = 0;
+      free_ = nil;
+      head_.fill(nil);
+    } else {
+      for (auto& h : head_) {  // give the entries left queued back to the free list
+        for (std::uint32_t e = h; e != nil;) {
+          const std::uint32_t next = pool_[e].next;
+          pool_[e].next = free_;
+          free_ = e;
+          e = next;
+        }
+        h = nil;
+      }
+    }
     inv_width_ = static_cast<double>(BucketsPerStep) / key_step;
     current_ = 0;
     size_ = 0;
   }
-  /// "No cell" in the bucket lists.
-  static constexpr std::uint32_t nil = std::numeric_limits<std::uint32_t>::max();
-
-  /// A queued cell's list links and ring slot, together so one cache line serves an update.
-  /// The slot (bucket index modulo the ring size) identifies the bucket: every queued cell's
-  /// bucket lies in [current, current + ring size - 2], where slots are unique.
-  struct node {
-    std::uint32_t next;
-    std::uint32_t prev;
-    std::uint32_t slot;
-  };
 
   /// The queue's state as raw pointers and scalars, for a marching loop that keeps it in
   /// registers (`detail::fmm_core::fast_march`): take it with `cursor()`, use it instead of the
   /// queue, give it back with `commit()`. The member functions below work through it too.
   struct ring {
     std::uint32_t* head;
-    node* nodes;
-    std::uint64_t mask;
-    double inv_width;
+    entry* pool;
+    std::uint16_t* slot;  // per cell: ring slot of its newest entry, no_slot when not queued
     std::uint64_t current;
     std::size_t size;
+    double inv_width;
+    std::uint32_t free;
+    std::uint32_t used;
+    std::uint32_t capacity;
+
+    static constexpr std::uint64_t mask = ring_size - 1;
 
     [[nodiscard]] bool empty() const noexcept { return size == 0; }
+    /// Queues `cell` (not queued) with `key`.
     void push(std::uint32_t cell, double key) noexcept {
-      link(cell, bucket_of(key));
+      add(cell, static_cast<std::uint16_t>(bucket_of(key) & mask));
       ++size;
     }
+    /// Moves the queued `cell` to the bucket of `key` (a new entry; the old one goes stale).
     void update(std::uint32_t cell, double key) noexcept {
-      const std::uint64_t b = bucket_of(key);
-      if ((b & mask) == nodes[cell].slot) return;
-      unlink(cell);
-      link(cell, b);
+      const auto s = static_cast<std::uint16_t>(bucket_of(key) & mask);
+      if (slot[cell] != s) add(cell, s);
     }
+    /// Removes a cell of the lowest non-empty bucket (skipping stale entries); `key` gets the
+    /// bucket's lower edge. @pre !empty().
     std::uint32_t pop(double& key) noexcept {
-      while (head[current & mask] == nil) ++current;
-      const std::uint32_t c = head[current & mask];
-      unlink(c);
-      --size;
-      key = static_cast<double>(current) / inv_width;
-      return c;
+      for (;;) {
+        std::uint64_t s = current & mask;
+        while (head[s] == nil) s = ++current & mask;
+        const std::uint32_t e = head[s];
+        const entry en = pool[e];
+        head[s] = en.next;
+        pool[e].next = free;
+        free = e;
+        if (slot[en.cell] == s) {
+          slot[en.cell] = no_slot;
+          --size;
+          key = static_cast<double>(current) / inv_width;
+          return en.cell;
+        }
+      }
     }
     [[nodiscard]] std::uint64_t bucket_of(double key) const noexcept {
       const double q = key * inv_width;
@@ -193,30 +238,51 @@ class basic_untidy_queue {
       const auto b = static_cast<std::uint64_t>(q);
       return b < current ? current : b;
     }
-    void link(std::uint32_t cell, std::uint64_t b) noexcept {
-      const auto slot = static_cast<std::uint32_t>(b & mask);
-      std::uint32_t& h = head[slot];
-      nodes[cell] = {h, nil, slot};
-      if (h != nil) nodes[h].prev = cell;
-      h = cell;
+    void add(std::uint32_t cell, std::uint16_t s) noexcept {
+      std::uint32_t e = free;
+      if (e != nil) {
+        free = pool[e].next;
+      } else if (used < capacity) {
+        e = used++;
+      } else {
+        compact();
+        e = free;
+        FILM_ASSERT(e != nil, "film::basic_untidy_queue: entry pool exhausted after compaction");
+        free = pool[e].next;
+      }
+      pool[e] = {cell, head[s]};
+      head[s] = e;
+      slot[cell] = s;
     }
-    void unlink(std::uint32_t cell) noexcept {
-      const node e = nodes[cell];
-      if (e.prev != nil)
-        nodes[e.prev].next = e.next;
-      else
-        head[e.slot] = e.next;
-      if (e.next != nil) nodes[e.next].prev = e.prev;
+    /// Drops every stale entry (at most one entry per queued cell remains, in the same order).
+    void compact() noexcept {
+      for (std::uint64_t s = 0; s <= mask; ++s) {
+        std::uint32_t* link = head + s;
+        for (std::uint32_t e = *link; e != nil;) {
+          const std::uint32_t next = pool[e].next;
+          if (slot[pool[e].cell] == s) {
+            *link = e;
+            link = &pool[e].next;
+          } else {
+            pool[e].next = free;
+            free = e;
+          }
+          e = next;
+        }
+        *link = nil;
+      }
     }
   };
   /// The queue's state for a marching loop; valid until the next `reset` or member call.
   [[nodiscard]] ring cursor() noexcept {
-    return {head_.data(), node_.data(), mask_, inv_width_, current_, size_};
+    return {head_.data(), pool_.data(), slot_.data(), current_, size_, inv_width_, free_, used_, capacity_};
   }
   /// Takes back the state of a cursor obtained from `cursor()`.
   void commit(const ring& r) noexcept {
     current_ = r.current;
     size_ = r.size;
+    free_ = r.free;
+    used_ = r.used;
   }
 
   /// True when no cell is queued.
@@ -234,6 +300,7 @@ class basic_untidy_queue {
   void update(std::uint32_t cell, double key) noexcept {
     ring r = cursor();
     r.update(cell, key);
+    commit(r);
   }
   /// Removes some cell of the lowest non-empty bucket; `key` gets the bucket's lower edge.
   /// @pre !empty().
@@ -245,12 +312,15 @@ class basic_untidy_queue {
   }
 
  private:
-  std::vector<std::uint32_t> head_;
-  std::vector<node> node_;
-  std::uint64_t mask_ = 0;
+  std::array<std::uint32_t, ring_size> head_{};
+  std::vector<entry> pool_;
+  std::vector<std::uint16_t> slot_;
   double inv_width_ = 1.0;
   std::uint64_t current_ = 0;
   std::size_t size_ = 0;
+  std::uint32_t free_ = nil;
+  std::uint32_t used_ = 0;
+  std::uint32_t capacity_ = 0;
 };
 
 /// The default untidy queue: 32 buckets per key step.

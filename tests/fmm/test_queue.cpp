@@ -1,0 +1,91 @@
+// The untidy queue (lazy deletion) against a plain model of its contract: a pop returns a cell of
+// the lowest occupied bucket, the one that entered that bucket last (LIFO), and the pool's
+// compaction keeps that order.
+#include <film/fmm/queue.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "support/data.hpp"
+#include "support/film_catch.hpp"
+
+namespace {
+
+struct model_cell {
+  bool queued = false;
+  std::uint64_t bucket = 0;  // absolute bucket index
+  std::uint64_t seq = 0;     // when the cell entered that bucket
+};
+
+}  // namespace
+
+TEST_CASE("untidy queue: pops follow bucket order, LIFO within a bucket, through pool compaction", "[fmm]") {
+  using queue = film::basic_untidy_queue<32>;
+  const auto seed = film::testing::test_seed(4242);
+  INFO("seed " << seed);
+  std::mt19937 g(static_cast<std::mt19937::result_type>(seed));
+  // Few cells and many key changes: the entry pool (cells + cells/4 + ring size) fills up with
+  // stale entries several times, so compaction runs.
+  constexpr std::size_t cells = 48;
+  constexpr double step = 1.0;
+  constexpr double inv_width = 32.0 / step;
+  queue q;
+  for (int round = 0; round < 3; ++round) {  // reuse: reset with entries left queued
+    q.reset(cells, step);
+    std::vector<model_cell> m(cells);
+    std::uint64_t current = 0, seq = 0;
+    std::size_t queued = 0, pops = 0, moves = 0;
+    const auto bucket_of = [&](double key) {
+      const double b = std::floor(key * inv_width);
+      const std::uint64_t last = current + queue::ring_size - 2;
+      if (b < static_cast<double>(current)) return current;
+      if (!(b < static_cast<double>(last))) return last;
+      return static_cast<std::uint64_t>(b);
+    };
+    std::uniform_real_distribution<double> ahead(0.0, 3.5 * step), frac(0.0, 1.0);
+    std::uniform_int_distribution<std::size_t> pick(0, cells - 1);
+    for (int op = 0; op < 20000; ++op) {
+      const double now = static_cast<double>(current) / inv_width;
+      const int kind = static_cast<int>(g() % 10);
+      const std::size_t c = pick(g);
+      if (kind < 2 && !m[c].queued) {  // push
+        const double key = now + ahead(g);
+        q.push(static_cast<std::uint32_t>(c), key);
+        m[c] = {true, bucket_of(key), ++seq};
+        ++queued;
+      } else if (kind < 9 && m[c].queued) {  // lower the key (as the solver does)
+        // Mostly one bucket down (many stale entries per cell), sometimes anywhere below.
+        const double top = static_cast<double>(m[c].bucket + 1) / inv_width;
+        const double key = frac(g) < 0.7 ? std::max(0.0, (static_cast<double>(m[c].bucket) - 0.5) / inv_width)
+                                         : now + (top - now) * frac(g);  // keys stay >= 0 (the precondition)
+        q.update(static_cast<std::uint32_t>(c), key);
+        const std::uint64_t b = bucket_of(key);
+        if (b != m[c].bucket) {
+          m[c] = {true, b, ++seq};
+          ++moves;
+        }
+      } else if (kind == 9 && queued > 0) {  // pop
+        std::size_t want = cells;
+        for (std::size_t i = 0; i < cells; ++i)
+          if (m[i].queued && (want == cells || m[i].bucket < m[want].bucket ||
+                              (m[i].bucket == m[want].bucket && m[i].seq > m[want].seq)))
+            want = i;
+        double key = -1.0;
+        const std::uint32_t got = q.pop(key);
+        REQUIRE(got == want);
+        current = m[want].bucket;
+        REQUIRE(key == static_cast<double>(current) / inv_width);
+        m[want].queued = false;
+        --queued;
+        ++pops;
+      }
+      REQUIRE(q.size() == queued);
+      REQUIRE(q.empty() == (queued == 0));
+    }
+    CHECK(pops > 1000);
+    CHECK(moves > 10 * (cells + cells / 4 + queue::ring_size));  // far more entries than the pool holds
+  }
+}
