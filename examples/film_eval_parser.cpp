@@ -3,16 +3,21 @@
 //
 //   film_eval_parser --alfred ../shared/data/alfred --split valid_seen [--model data/language/alfred_parser.txt]
 //                    [--film-predictions ../shared/data/film/film_instruction2params/instruction2_params_val_seen_916_noappended.json]
+//                    [--steps]
 //
 // The split's goals are read from <alfred>/json_2.1.0/<split>/**/traj_data.json. With --film-predictions, FILM's
-// precomputed BERT predictions for the same sentences are scored side by side.
+// precomputed BERT predictions for the same sentences are scored side by side. With --steps the parser
+// also reads each annotation's step-by-step instructions (high_descs; parse(goal, steps), FILM's
+// "appended" setting) and the goal-only figures are printed too.
 #include <chrono>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 #include <unordered_map>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -107,6 +112,8 @@ int main(int argc, char** argv) {
   app.add_option("--model", model, "parser model file")->capture_default_str();
   app.add_option("--film-predictions", film_predictions, "FILM's instruction2params JSON for the same split");
   app.add_option("--errors", errors_path, "write the wrongly parsed sentences to this file");
+  bool with_steps = false;
+  app.add_flag("--steps", with_steps, "parse the goal with its step-by-step instructions (needs a model with a step model)");
   CLI11_PARSE(app, argc, argv);
   try {
     const auto goals = film::read_alfred_goals(std::filesystem::path(alfred) / "json_2.1.0" / split);
@@ -115,18 +122,25 @@ int main(int argc, char** argv) {
     const auto t1 = std::chrono::steady_clock::now();
     std::printf("model %s: %zu features, %zu valid tuples, loaded in %.1f ms\n", model.c_str(), parser.feature_count(),
                 parser.valid_tuple_count(), 1e3 * std::chrono::duration<double>(t1 - t0).count());
-    const auto ev = film::evaluate_parser(parser, goals);
+    if (with_steps && !parser.has_step_model())
+      throw std::invalid_argument("--steps: model '" + model + "' has no step model (train it with film_train_parser --alfred)");
+    const auto ev = with_steps ? film::evaluate_parser_with_steps(parser, goals) : film::evaluate_parser(parser, goals);
     const auto t2 = std::chrono::steady_clock::now();
-    print_report(("film statistical parser on " + split).c_str(), ev);
+    print_report(("film statistical parser on " + split + (with_steps ? " (goal + steps)" : "")).c_str(), ev);
     std::printf("  time per sentence  %.1f us (including normalisation)\n",
                 1e6 * std::chrono::duration<double>(t2 - t1).count() / static_cast<double>(goals.size()));
+    if (with_steps) print_report(("film statistical parser on " + split + " (goal only)").c_str(), film::evaluate_parser(parser, goals));
     if (!errors_path.empty()) {
       std::ofstream out(errors_path);
+      film::parser_workspace ws;
+      const std::vector<std::string> no_steps;
       for (const auto& g : goals) {
-        const auto p = parser.parse(g.text);
+        const auto p = parser.parse(g.text, with_steps ? g.steps : no_steps, ws);
         const auto ok = film::compare_fields(p, g.gold);
         if (ok[0] && ok[1] && ok[2] && ok[3] && ok[5]) continue;
         out << g.text << "\n  gold " << describe(g.gold) << "\n  pred " << describe(p) << "  conf " << p.confidence << "\n";
+        if (with_steps)
+          for (const auto& st : g.steps) out << "    step: " << st << "\n";
       }
     }
     if (!film_predictions.empty()) {

@@ -4,11 +4,17 @@
 //   echo "Put a chilled apple in the microwave." | film_parse [--model data/language/alfred_parser.txt]
 //   {"task_type":"pick_cool_then_place_in_recep","object_target":"Apple","parent_target":"Microwave",
 //    "mrecep_target":"","toggle_target":"","object_sliced":false,"confidence":0.97}
+//
+// With --jsonl each input line is a JSON object {"goal": "...", "steps": ["...", ...]} (steps
+// optional): the goal is parsed with its step-by-step instructions (statistical_parser::parse(goal,
+// steps)); without the flag every line is a goal sentence (the goal-only parse).
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -18,20 +24,43 @@
 int main(int argc, char** argv) {
   CLI::App app{"Parse ALFRED goal sentences (stdin, one per line) into task type and arguments (JSON lines)"};
   std::string model = (std::filesystem::path(__FILE__).parent_path().parent_path() / "data/language/alfred_parser.txt").string();
-  bool with_goal = false;
+  bool with_goal = false, jsonl = false;
   app.add_option("--model", model, "parser model file")->capture_default_str();
   app.add_flag("--echo", with_goal, "also output the input sentence as \"goal\"");
+  app.add_flag("--jsonl", jsonl, "input lines are JSON objects {\"goal\": ..., \"steps\": [...]}");
   CLI11_PARSE(app, argc, argv);
   try {
     auto parser = film::statistical_parser::load(model);
     const auto name = [](film::class_id c) {
       return c == film::no_class ? std::string() : std::string(film::alfred_class_name(c));
     };
-    std::string line;
+    std::string line, goal;
+    std::vector<std::string> steps;
+    std::size_t line_no = 0;
     while (std::getline(std::cin, line)) {
-      const auto p = parser.parse(line);
+      ++line_no;
+      goal = line;
+      steps.clear();
+      if (jsonl) {
+        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+        const auto in = nlohmann::json::parse(line, nullptr, false);
+        const auto bad = [&](const char* what) {
+          throw std::invalid_argument("stdin line " + std::to_string(line_no) + ": " + what + ", got '" + line + "'");
+        };
+        if (!in.is_object() || !in.contains("goal") || !in["goal"].is_string())
+          bad("expected a JSON object with a string \"goal\"");
+        goal = in["goal"].get<std::string>();
+        if (const auto s = in.find("steps"); s != in.end()) {
+          if (!s->is_array()) bad("expected \"steps\" to be an array of strings");
+          for (const auto& st : *s) {
+            if (!st.is_string()) bad("expected \"steps\" to be an array of strings");
+            steps.push_back(st.get<std::string>());
+          }
+        }
+      }
+      const auto p = parser.parse(goal, steps);
       nlohmann::ordered_json j;
-      if (with_goal) j["goal"] = line;
+      if (with_goal) j["goal"] = goal;
       j["task_type"] = std::string(film::to_string(p.type));
       j["object_target"] = name(p.object_target);
       j["parent_target"] = name(p.parent_target);

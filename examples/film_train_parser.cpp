@@ -5,21 +5,72 @@
 //
 // --train takes a train_annotations.jsonl file or a json_2.1.0/train tree of traj_data.json files.
 // Training is deterministic for a given --seed.
+//
+// With --alfred DIR, a step model is trained on the step-by-step instructions (high_descs) of
+// DIR/json_2.1.0/train/**/traj_data.json and stored in the same file (format 4), for
+// statistical_parser::parse(goal, steps):
+//
+//   film_train_parser --train ../shared/data/alfred/train_annotations.jsonl --alfred ../shared/data/alfred
+//                     --output data/language/alfred_parser.txt
+//
+// --folds K runs a K-fold cross-validation over the trajectories with steps (each fold's trajectories
+// removed from both training sets), prints the accuracy on their annotations goal only and with
+// steps, selects the step weights (coordinate ascent on all-fields-correct) and uses them.
+#include <algorithm>
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include <film/core/rng.hpp>
 #include <film/language/alfred_annotations.hpp>
 #include <film/language/evaluation.hpp>
 #include <film/language/parser.hpp>
 
+namespace {
+
+void add(film::parser_evaluation& a, const film::parser_evaluation& b) {
+  a.sentences += b.sentences;
+  for (std::size_t f = 0; f < a.correct.size(); ++f) a.correct[f] += b.correct[f];
+  a.all_five_correct += b.all_five_correct;
+  a.all_six_correct += b.all_six_correct;
+  a.invalid += b.invalid;
+  for (std::size_t g = 0; g < a.confusion.size(); ++g)
+    for (std::size_t q = 0; q < a.confusion[g].size(); ++q) a.confusion[g][q] += b.confusion[g][q];
+}
+
+std::string describe(const film::parsed_instruction& x) {
+  const auto name = [](film::class_id c) { return c == film::no_class ? std::string("-") : std::string(film::alfred_class_name(c)); };
+  return std::string(film::to_string(x.type)) + " O=" + name(x.object_target) + (x.object_sliced ? "(sliced)" : "") +
+         " P=" + name(x.parent_target) + " M=" + name(x.mrecep_target);
+}
+
+void print_evaluation(const char* what, const film::parser_evaluation& ev) {
+  std::printf("%s on %zu sentences: type %.2f%%  object %.2f%%  parent %.2f%%  mrecep %.2f%%  sliced %.2f%%  "
+              "toggle %.2f%%  all five %.2f%%\n",
+              what, ev.sentences, 100 * ev.accuracy(film::parser_field::type), 100 * ev.accuracy(film::parser_field::object),
+              100 * ev.accuracy(film::parser_field::parent), 100 * ev.accuracy(film::parser_field::mrecep),
+              100 * ev.accuracy(film::parser_field::sliced), 100 * ev.accuracy(film::parser_field::toggle),
+              100 * ev.all_fields_accuracy());
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"Train film's statistical instruction parser on ALFRED goal annotations"};
-  std::string train_path, output, eval_path;
-  film::parser_training_options opt;
+  std::string train_path, output, eval_path, alfred, cv_errors;
+  film::parser_training_options opt, step_opt;
+  std::vector<double> step_weights{0.5, 0.5, 0.5, 0.5, 0.5, 0.5};
+  int folds = 0;
   app.add_option("--train", train_path, "train_annotations.jsonl or a folder of traj_data.json files")->required();
   app.add_option("--output,-o", output, "model file to write")->required();
   app.add_option("--eval", eval_path, "optional: annotations to evaluate on after training (jsonl or folder)");
@@ -33,27 +84,120 @@ int main(int argc, char** argv) {
   app.add_option("--tuple-smoothing", opt.tuple_prior_smoothing, "pseudo-count per valid tuple")->capture_default_str();
   app.add_flag("--tuple-pmi", opt.tuple_prior_pmi, "use the tuple's PMI instead of its log probability");
   app.add_option("--joint-weight", opt.joint_weight, "weight of the joint (whole-tuple) log-loss")->capture_default_str();
+  app.add_option("--alfred", alfred, "ALFRED folder: train a step model on json_2.1.0/train/**/traj_data.json high_descs");
+  app.add_option("--step-weights", step_weights,
+                 "6 weights (type object parent mrecep toggle sliced) of the step model's log-probabilities")
+      ->expected(6)
+      ->capture_default_str();
+  app.add_option("--step-epochs", step_opt.epochs, "step model: passes over the data")->capture_default_str();
+  app.add_option("--step-min-count", step_opt.min_feature_count, "step model: minimum sentences per feature")->capture_default_str();
+  app.add_option("--step-l2", step_opt.l2, "step model: L2 penalty")->capture_default_str();
+  app.add_option("--folds", folds, "with --alfred: K-fold cross-validation over the trajectories with steps; selects the step weights")
+      ->check(CLI::Range(2, 20));
+  app.add_option("--cv-errors", cv_errors, "with --folds: write the wrong goal+steps parses (selected weights) here");
   CLI11_PARSE(app, argc, argv);
+  step_opt.seed = opt.seed;
+  step_opt.tuple_prior_weight = 0;  // the goal model's prior is the one used in decoding
   try {
     const auto data = film::read_alfred_goals(train_path);
     std::printf("read %zu goal sentences from %s\n", data.size(), train_path.c_str());
+    std::vector<film::labelled_goal> step_data;
+    if (!alfred.empty()) {
+      step_data = film::read_alfred_goals(std::filesystem::path(alfred) / "json_2.1.0" / "train");
+      std::printf("read %zu annotations with steps from %s/json_2.1.0/train\n", step_data.size(), alfred.c_str());
+    }
+    std::array<double, film::parser_field_count> weights{};
+    std::copy(step_weights.begin(), step_weights.end(), weights.begin());
+    if (folds > 0) {
+      if (step_data.empty()) throw std::invalid_argument("--folds needs --alfred (the trajectories with steps)");
+      // Folds of the trajectories with steps: a fixed shuffle (from the seed), task i in fold i mod K.
+      std::vector<std::string> tasks;
+      for (const auto& g : step_data) tasks.push_back(g.task);
+      std::sort(tasks.begin(), tasks.end());
+      tasks.erase(std::unique(tasks.begin(), tasks.end()), tasks.end());
+      film::rng gen(opt.seed + 1000);
+      for (std::size_t i = tasks.size(); i > 1; --i) std::swap(tasks[i - 1], tasks[film::uniform_index(gen, i)]);
+      std::map<std::string, int> fold_of;
+      for (std::size_t i = 0; i < tasks.size(); ++i) fold_of[tasks[i]] = static_cast<int>(i % static_cast<std::size_t>(folds));
+      const auto fold = [&](const film::labelled_goal& g) {
+        const auto it = fold_of.find(g.task);
+        return it == fold_of.end() ? -1 : it->second;
+      };
+      std::vector<film::statistical_parser> models;
+      std::vector<std::vector<film::labelled_goal>> held(static_cast<std::size_t>(folds));
+      for (int k = 0; k < folds; ++k) {
+        std::vector<film::labelled_goal> goal_train, step_train;
+        for (const auto& g : data)
+          if (fold(g) != k) goal_train.push_back(g);
+        for (const auto& g : step_data) (fold(g) == k ? held[static_cast<std::size_t>(k)] : step_train).push_back(g);
+        auto m = film::train_parser(goal_train, opt);
+        m.set_step_model(film::train_step_parser(step_train, step_opt), weights);
+        models.push_back(std::move(m));
+        std::printf("fold %d: %zu goal sentences, %zu with steps for training, %zu held out\n", k, goal_train.size(),
+                    step_train.size(), held[static_cast<std::size_t>(k)].size());
+      }
+      const auto cv = [&](const std::array<double, film::parser_field_count>& w, bool with_steps) {
+        film::parser_evaluation ev;
+        for (std::size_t k = 0; k < models.size(); ++k) {
+          models[k].set_step_weights(w);
+          add(ev, with_steps ? film::evaluate_parser_with_steps(models[k], held[k]) : film::evaluate_parser(models[k], held[k]));
+        }
+        return ev;
+      };
+      print_evaluation("cross-validation goal only", cv(weights, false));
+      print_evaluation("cross-validation goal+steps (given weights)", cv(weights, true));
+      // Coordinate ascent: all five fields right first, then with toggle.
+      const auto objective = [](const film::parser_evaluation& ev) { return 4 * ev.all_five_correct + ev.all_six_correct; };
+      auto best = weights;
+      std::size_t best_score = objective(cv(best, true));
+      for (int round = 0; round < 2; ++round)
+        for (std::size_t f = 0; f < film::parser_field_count; ++f)
+          for (const double v : {0.0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0}) {
+            auto w = best;
+            w[f] = v;
+            const std::size_t score = objective(cv(w, true));
+            if (score > best_score) {
+              best_score = score;
+              best = w;
+            }
+          }
+      weights = best;
+      std::printf("selected step weights:");
+      for (const double w : weights) std::printf(" %g", w);
+      std::printf("\n");
+      print_evaluation("cross-validation goal+steps (selected weights)", cv(weights, true));
+      if (!cv_errors.empty()) {
+        std::ofstream out(cv_errors);
+        film::parser_workspace ws;
+        for (std::size_t k = 0; k < models.size(); ++k)
+          for (const auto& g : held[k]) {
+            const auto p = models[k].parse(g.text, g.steps, ws);
+            const auto ok = film::compare_fields(p, g.gold);
+            if (ok[0] && ok[1] && ok[2] && ok[3] && ok[5]) continue;
+            out << g.text << "\n  gold " << describe(g.gold) << "\n  pred " << describe(p) << "\n  goal "
+                << describe(models[k].parse(g.text, {}, ws)) << "\n";
+            for (const auto& st : g.steps) out << "    step: " << st << "\n";
+          }
+      }
+    }
     const auto t0 = std::chrono::steady_clock::now();
-    const auto parser = film::train_parser(data, opt);
+    auto parser = film::train_parser(data, opt);
     const auto t1 = std::chrono::steady_clock::now();
+    std::printf("trained in %.2f s: %zu features, %zu valid tuples\n", std::chrono::duration<double>(t1 - t0).count(),
+                parser.feature_count(), parser.valid_tuple_count());
+    if (!step_data.empty()) {
+      auto steps = film::train_step_parser(step_data, step_opt);
+      std::printf("step model trained in %.2f s: %zu features\n",
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), steps.feature_count());
+      parser.set_step_model(std::move(steps), weights);
+    }
     parser.save(output);
-    std::printf("trained in %.2f s: %zu features, %zu valid tuples; wrote %s\n",
-                std::chrono::duration<double>(t1 - t0).count(), parser.feature_count(), parser.valid_tuple_count(),
-                output.c_str());
+    std::printf("wrote %s\n", output.c_str());
     if (!eval_path.empty()) {
       auto reloaded = film::statistical_parser::load(output);
       const auto goals = film::read_alfred_goals(eval_path);
-      const auto ev = film::evaluate_parser(reloaded, goals);
-      std::printf("eval on %zu sentences: type %.2f%%  object %.2f%%  parent %.2f%%  mrecep %.2f%%  sliced %.2f%%  "
-                  "toggle %.2f%%  all five %.2f%%\n",
-                  ev.sentences, 100 * ev.accuracy(film::parser_field::type), 100 * ev.accuracy(film::parser_field::object),
-                  100 * ev.accuracy(film::parser_field::parent), 100 * ev.accuracy(film::parser_field::mrecep),
-                  100 * ev.accuracy(film::parser_field::sliced), 100 * ev.accuracy(film::parser_field::toggle),
-                  100 * ev.all_fields_accuracy());
+      print_evaluation("eval goal only", film::evaluate_parser(reloaded, goals));
+      if (reloaded.has_step_model()) print_evaluation("eval goal+steps", film::evaluate_parser_with_steps(reloaded, goals));
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "film_train_parser: %s\n", e.what());

@@ -8,4 +8,8 @@ if(FILM_BUILD_EXAMPLES)
   add_test(NAME film_parse_cli_smoke
            COMMAND sh -c "echo 'Put a chilled apple on the counter.' | \"$<TARGET_FILE:film_parse>\" | grep -q '\"task_type\":\"pick_cool_then_place_in_recep\",\"object_target\":\"Apple\"'")
   set_tests_properties(film_parse_cli_smoke PROPERTIES LABELS "unit;tool")
+  # --jsonl: the goal names no receptacle, the steps do.
+  add_test(NAME film_parse_cli_steps_smoke
+           COMMAND sh -c "echo '{\"goal\": \"Put the apple away.\", \"steps\": [\"pick up the apple\", \"put the apple on the counter\"]}' | \"$<TARGET_FILE:film_parse>\" --jsonl | grep -q '\"object_target\":\"Apple\",\"parent_target\":\"CounterTop\"'")
+  set_tests_properties(film_parse_cli_steps_smoke PROPERTIES LABELS "unit;tool")
 endif()

@@ -1,19 +1,22 @@
 // Slow, obviously correct joint decoder: every combination of labels of every field, filtered by
 // film::check_instruction(), scored with the per-field log-probabilities of the parser plus its
-// tuple-prior term.
+// tuple-prior term (with the steps' evidence for the goal + steps parse).
 #pragma once
 
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <span>
+#include <string>
 
 #include <film/language/parser.hpp>
 
 namespace film::testing {
 
-inline parsed_instruction reference_decode(const statistical_parser& p, std::string_view goal) {
+inline parsed_instruction reference_decode(const statistical_parser& p, std::string_view goal,
+                                           std::span<const std::string> steps = {}) {
   parser_workspace ws;
-  p.field_log_probabilities(goal, ws);
+  p.field_log_probabilities(goal, steps, ws);
   const std::size_t g = p.class_count();
   std::array<std::size_t, parser_field_count> off{};
   for (std::size_t f = 1; f < parser_field_count; ++f) off[f] = off[f - 1] + p.labels(static_cast<parser_field>(f - 1)).size();

@@ -1,9 +1,11 @@
 // The statistical instruction parser: normalisation, model file round trip and errors, determinism of
-// training, the joint decoder against a brute-force reference, robustness to unusual text, and the
-// accuracy on ALFRED valid_seen (trained on train only; thresholds a few points under the measured
-// figures, docs/language.md).
+// training, the joint decoder against a brute-force reference, robustness to unusual text, the goal +
+// steps parse (empty steps = goal only, the step model's file round trip), and the accuracy on ALFRED
+// valid_seen, goal only and with steps (trained on train only; thresholds a few points under the
+// measured figures, docs/language.md).
 #include <film/language/parser.hpp>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -55,6 +57,54 @@ std::vector<film::labelled_goal> small_training_set() {
         "DiningTable", "Pan", nullptr, true);
   }
   return d;
+}
+
+// A synthetic set whose goals do not name the receptacle ("put the apple away", three different
+// receptacles) while the steps do.
+std::vector<film::labelled_goal> goals_with_steps() {
+  std::vector<film::labelled_goal> d;
+  const char* receptacles[][2] = {{"Fridge", "fridge"}, {"CounterTop", "counter"}, {"DiningTable", "table"}};
+  const char* objects[][2] = {{"Apple", "apple"}, {"Tomato", "tomato"}};
+  for (int i = 0; i < 4; ++i)
+    for (const auto& o : objects)
+      for (const auto& r : receptacles) {
+        film::parsed_instruction g;
+        g.type = film::task_type::pick_and_place_simple;
+        g.object_target = film::alfred_class(o[0]);
+        g.parent_target = film::alfred_class(r[0]);
+        film::labelled_goal x{std::string("put the ") + o[1] + " away", g, "synthetic"};
+        x.steps = {std::string("walk to the table"), std::string("pick up the ") + o[1],
+                   std::string("turn around and go to the ") + r[1], std::string("put the ") + o[1] + " in the " + r[1]};
+        d.push_back(std::move(x));
+      }
+  return d;
+}
+
+// A random sentence of fewer than `max_words` words from a small ALFRED-like vocabulary.
+std::string random_sentence(std::mt19937& gen, unsigned max_words) {
+  static const std::vector<std::string> words{"put", "a", "the", "apple", "in", "on", "fridge", "counter", "chilled",
+                                              "heated", "slice", "knife", "mug", "with", "lamp", "two", "table", "wash",
+                                              "pan", "book", "xyzzy", "and", "desk", "cd", "bowl"};
+  std::string s;
+  const auto len = static_cast<unsigned>(gen() % max_words);
+  for (unsigned i = 0; i < len; ++i) s += words[gen() % words.size()] + " ";
+  return s;
+}
+
+// Reports an evaluation and checks it against minimum accuracies {type, object, parent, mrecep,
+// sliced, all five fields}; no parse may be invalid.
+void check_accuracy(const char* what, const film::parser_evaluation& ev, const std::array<double, 6>& min) {
+  using F = film::parser_field;
+  WARN(what << ": type " << 100 * ev.accuracy(F::type) << "%, object " << 100 * ev.accuracy(F::object) << "%, parent "
+            << 100 * ev.accuracy(F::parent) << "%, mrecep " << 100 * ev.accuracy(F::mrecep) << "%, sliced "
+            << 100 * ev.accuracy(F::sliced) << "%, all fields " << 100 * ev.all_fields_accuracy() << "%");
+  CHECK(ev.invalid == 0);
+  CHECK(ev.accuracy(F::type) >= min[0]);
+  CHECK(ev.accuracy(F::object) >= min[1]);
+  CHECK(ev.accuracy(F::parent) >= min[2]);
+  CHECK(ev.accuracy(F::mrecep) >= min[3]);
+  CHECK(ev.accuracy(F::sliced) >= min[4]);
+  CHECK(ev.all_fields_accuracy() >= min[5]);
 }
 
 // Options for the tiny synthetic set: every feature and lexicon n-gram kept.
@@ -196,15 +246,10 @@ TEST_CASE("parser: joint decoding equals the brute-force reference", "[language]
   const std::uint64_t seed = film::testing::test_seed(7);
   INFO("seed " << seed);
   std::mt19937 gen(static_cast<std::uint32_t>(seed));
-  const std::vector<std::string> words{"put", "a", "the", "apple", "in", "on", "fridge", "counter", "chilled", "heated",
-                                       "slice", "knife", "mug", "with", "lamp", "two", "table", "wash", "pan", "book",
-                                       "xyzzy", "and", "desk", "cd", "bowl"};
   {
     film::parser_workspace ws;
     for (int n = 0; n < 12; ++n) {
-      std::string s;
-      const int len = static_cast<int>(gen() % 9);
-      for (int i = 0; i < len; ++i) s += words[gen() % words.size()] + " ";
+      const std::string s = random_sentence(gen, 9);
       INFO("sentence '" << s << "'");
       const auto fast = p.parse(s, ws);
       const auto ref = film::testing::reference_decode(p, s);
@@ -259,18 +304,146 @@ TEST_CASE("parser: accuracy on ALFRED valid_seen", "[language][parser][data]") {
   REQUIRE(goals.size() == 820);
   auto p = shipped();
   const auto ev = film::evaluate_parser(p, goals);
-  using F = film::parser_field;
-  WARN("valid_seen: type " << 100 * ev.accuracy(F::type) << "%, object " << 100 * ev.accuracy(F::object)
-                           << "%, parent " << 100 * ev.accuracy(F::parent) << "%, mrecep " << 100 * ev.accuracy(F::mrecep)
-                           << "%, sliced " << 100 * ev.accuracy(F::sliced) << "%, all fields "
-                           << 100 * ev.all_fields_accuracy() << "%");
-  CHECK(ev.invalid == 0);
   // Measured with the shipped model: type 94.02, object 90.61, parent 91.46, mrecep 96.22, sliced 98.05,
   // all fields 78.54 (docs/language.md). Thresholds about 2 points under.
-  CHECK(ev.accuracy(F::type) >= 0.92);
-  CHECK(ev.accuracy(F::object) >= 0.88);
-  CHECK(ev.accuracy(F::parent) >= 0.89);
-  CHECK(ev.accuracy(F::mrecep) >= 0.94);
-  CHECK(ev.accuracy(F::sliced) >= 0.96);
-  CHECK(ev.all_fields_accuracy() >= 0.76);
+  check_accuracy("valid_seen", ev, {0.92, 0.88, 0.89, 0.94, 0.96, 0.76});
+}
+
+TEST_CASE("parser: empty steps give exactly the goal-only parse", "[language][parser][steps]") {
+  const auto& p = shipped();
+  REQUIRE(p.has_step_model());
+  // The shipped model's goal part alone (format 3): a parser without a step model ignores the steps.
+  std::string text = p.serialize();
+  text = text.substr(0, text.find("\nsteps ") + 1);
+  REQUIRE(text.rfind("film_statistical_parser 4\n", 0) == 0);
+  text[24] = '3';
+  const auto goal_only = film::statistical_parser::deserialize(text, "goal part");
+  REQUIRE_FALSE(goal_only.has_step_model());
+  const std::uint64_t seed = film::testing::test_seed(13);
+  INFO("seed " << seed);
+  std::mt19937 gen(static_cast<std::uint32_t>(seed));
+  film::parser_workspace w1, w2, w3;
+  const std::vector<std::string> none, steps{"pick up the apple", "put the apple in the fridge"};
+  for (int n = 0; n < 200; ++n) {
+    const std::string s = random_sentence(gen, 12);
+    INFO("sentence '" << s << "'");
+    const auto a = p.parse(s, w1);
+    const auto b = p.parse(s, none, w2);
+    CHECK(a == b);
+    CHECK(a.confidence == b.confidence);
+    const auto c = goal_only.parse(s, steps, w3);
+    CHECK(c == a);
+    CHECK(c.confidence == a.confidence);
+  }
+}
+
+TEST_CASE("parser: the step model reads what the goal does not say, and round-trips", "[language][parser][steps]") {
+  const auto data = goals_with_steps();
+  const auto opt = small_options(5);
+  auto p = film::train_parser(data, opt);
+  // The goal names no receptacle: goal-only parses get at most one of the three receptacles right.
+  const std::size_t goal_only = fitted(p, data);
+  CHECK(goal_only <= data.size() / 3 + 1);
+  p.set_step_model(film::train_step_parser(data, opt), {0.5, 1.0, 1.0, 1.0, 1.0, 1.0});
+  REQUIRE(p.has_step_model());
+  film::parser_workspace ws;
+  std::size_t right = 0;
+  for (const auto& g : data) {
+    auto r = p.parse(g.text, g.steps, ws);
+    CHECK(film::is_valid(r));
+    r.confidence = 1.0;
+    right += r == g.gold ? 1 : 0;
+  }
+  CHECK(right == data.size());
+  // Format 4: the goal model, the step weights and the step model.
+  const std::string text = p.serialize();
+  CHECK(text.rfind("film_statistical_parser 4\n", 0) == 0);
+  const auto q = film::statistical_parser::deserialize(text, "memory");
+  REQUIRE(q.has_step_model());
+  CHECK(q.serialize() == text);
+  CHECK(q.step_weights() == p.step_weights());
+  film::parser_workspace w2;
+  for (const auto& g : data) {
+    const auto a = p.parse(g.text, g.steps, ws), b = q.parse(g.text, g.steps, w2);
+    CHECK(a == b);
+    CHECK(a.confidence == b.confidence);
+  }
+  CHECK(film::train_step_parser(data, opt).serialize() == film::train_step_parser(data, opt).serialize());
+}
+
+TEST_CASE("parser: bad step models, weights and files are rejected", "[language][parser][steps]") {
+  const auto data = goals_with_steps();
+  const auto opt = small_options(1);
+  auto p = film::train_parser(data, opt);
+  using Catch::Matchers::Contains;
+  CHECK_THROWS_AS(p.set_step_model(film::statistical_parser{}, {1, 1, 1, 1, 1, 1}), std::invalid_argument);
+  CHECK_THROWS_WITH(p.set_step_model(film::train_step_parser(data, opt), {1, -1, 1, 1, 1, 1}),
+                    Contains("object") && Contains("-1"));
+  CHECK_THROWS_WITH(p.set_step_weights({1, 1, 1, 1, 1, std::nan("")}), Contains("sliced"));
+  CHECK_FALSE(p.has_step_model());
+  auto q = p;
+  q.set_step_model(film::train_step_parser(data, opt), {1, 1, 1, 1, 1, 1});
+  CHECK_THROWS_AS(p.set_step_model(q, {1, 1, 1, 1, 1, 1}), std::invalid_argument);  // nested step models
+  std::vector<film::labelled_goal> no_steps = small_training_set();
+  CHECK_THROWS_WITH(film::train_step_parser(no_steps, opt), Contains("steps"));
+  std::string text = q.serialize();
+  std::string bad = text;
+  bad.replace(bad.find("\nsteps 1 ") + 1, 8, "steps x ");
+  CHECK_THROWS_WITH(film::statistical_parser::deserialize(bad, "m.txt"), Contains("m.txt line") && Contains("step weight"));
+  CHECK_THROWS_WITH(film::statistical_parser::deserialize(text.substr(0, text.find("\nsteps ") + 1), "m.txt"),
+                    Contains("end of file"));
+}
+
+TEST_CASE("parser: unusual steps get a valid parse, never an error", "[language][parser][steps]") {
+  const auto& p = shipped();
+  const std::uint64_t seed = film::testing::test_seed(17);
+  INFO("seed " << seed);
+  std::mt19937 gen(static_cast<std::uint32_t>(seed));
+  std::vector<std::vector<std::string>> inputs{{""},
+                                               {"", "", ""},
+                                               {"   ", "?!.,;"},
+                                               {"\xf0\x9f\x8d\x8e \xe3\x83\xaa\xe3\x83\xb3\xe3\x82\xb4", "\xff\xfe"},
+                                               {std::string(5000, 'a')},
+                                               std::vector<std::string>(300, "put the apple in the fridge")};
+  for (int n = 0; n < 20; ++n) {
+    std::vector<std::string> steps(gen() % 6);
+    for (auto& s : steps) {
+      s.assign(gen() % 64, ' ');
+      for (auto& c : s) c = static_cast<char>(gen() % 256);
+    }
+    inputs.push_back(steps);
+  }
+  film::parser_workspace ws;
+  for (const std::string goal : {"", "Put a chilled apple on the counter.", "\xff\xfe qwerty"})
+    for (const auto& steps : inputs) {
+      film::parsed_instruction r;
+      REQUIRE_NOTHROW(r = p.parse(goal, steps, ws));
+      CHECK(film::is_valid(r));
+      CHECK(r.confidence > 0.0);
+      CHECK(r.confidence <= 1.0);
+    }
+  // Brute-force decoding agrees with the goal + steps parse too.
+  const std::vector<std::string> steps{"walk to the fridge", "take the apple out of the fridge", "go to the counter",
+                                       "put the apple on the counter"};
+  auto fast = p.parse("move the apple", steps, ws);
+  auto ref = film::testing::reference_decode(p, "move the apple", steps);
+  CHECK_THAT(fast.confidence, Catch::Matchers::WithinRel(ref.confidence, 1e-3));
+  fast.confidence = ref.confidence = 1;
+  CHECK(fast == ref);
+  CHECK(fast.object_target == film::alfred_class("Apple"));
+  CHECK(fast.parent_target == film::alfred_class("CounterTop"));
+}
+
+TEST_CASE("parser: accuracy with the step instructions on ALFRED valid_seen", "[language][parser][steps][data]") {
+  const auto dir = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(dir, "ALFRED data (json_2.1.0/valid_seen)");
+  const auto goals = film::read_alfred_goals(*dir / "json_2.1.0" / "valid_seen");
+  REQUIRE(goals.size() == 820);
+  for (const auto& g : goals) REQUIRE_FALSE(g.steps.empty());
+  const auto& p = shipped();
+  REQUIRE(p.has_step_model());
+  const auto ev = film::evaluate_parser_with_steps(p, goals);
+  // Measured with the shipped model: type 96.34, object 92.07, parent 93.54, mrecep 96.59, sliced 98.54,
+  // all fields 82.68 (docs/language.md). Thresholds about 2 points under.
+  check_accuracy("valid_seen goal + steps", ev, {0.94, 0.90, 0.915, 0.945, 0.965, 0.805});
 }

@@ -51,7 +51,12 @@ inline void append_goals(const nlohmann::json& j, const std::string& where, std:
       g.object_sliced = s->is_boolean() ? s->get<bool>() : s->get<int>() != 0;
     const auto& anns = j.contains("anns") ? j.at("anns") : j.at("turk_annotations").at("anns");
     const std::string task = j.contains("task") ? j.at("task").get<std::string>() : where;
-    for (const auto& a : anns) out.push_back({a.at("task_desc").get<std::string>(), g, task});
+    for (const auto& a : anns) {
+      labelled_goal lg{a.at("task_desc").get<std::string>(), g, task};
+      if (const auto h = a.find("high_descs"); h != a.end())
+        for (const auto& step : *h) lg.steps.push_back(step.get<std::string>());
+      out.push_back(std::move(lg));
+    }
   } catch (const nlohmann::json::exception& e) {
     raise<std::runtime_error>("film::read_alfred_goals(): ", where, ": ", e.what());
   }
@@ -63,6 +68,7 @@ inline void append_goals(const nlohmann::json& j, const std::string& where, std:
 ///   e.g. `train_annotations.jsonl`), or
 /// - a folder searched recursively for ALFRED `traj_data.json` files (`task_type`, `pddl_params`,
 ///   `turk_annotations.anns[].task_desc`), visited in sorted path order.
+/// An annotation's `high_descs` (step-by-step instructions), when present, become labelled_goal::steps.
 /// One labelled_goal per annotation, in file order. Empty pddl strings become no_class.
 /// @throws std::runtime_error naming the file (and line) and the field for unreadable or malformed data.
 [[nodiscard]] inline std::vector<labelled_goal> read_alfred_goals(const std::filesystem::path& path) {

@@ -47,21 +47,35 @@ struct parser_evaluation {
   return ok;
 }
 
+namespace detail {
+// Adds one prediction to the counts.
+inline void tally(parser_evaluation& ev, const parsed_instruction& p, const labelled_goal& g) {
+  const auto ok = compare_fields(p, g.gold);
+  ++ev.sentences;
+  for (std::size_t f = 0; f < parser_field_count; ++f) ev.correct[f] += ok[f] ? 1 : 0;
+  const bool five = ok[0] && ok[1] && ok[2] && ok[3] && ok[5];
+  ev.all_five_correct += five ? 1 : 0;
+  ev.all_six_correct += five && ok[4] ? 1 : 0;
+  ev.invalid += is_valid(p) ? 0 : 1;
+  ++ev.confusion[static_cast<std::size_t>(g.gold.type)][static_cast<std::size_t>(p.type)];
+}
+}  // namespace detail
+
 /// Evaluates `parser` on `goals` (calls parser.parse(text) once per goal).
 template <InstructionParser Parser>
 [[nodiscard]] parser_evaluation evaluate_parser(Parser& parser, std::span<const labelled_goal> goals) {
   parser_evaluation ev;
-  for (const auto& g : goals) {
-    const parsed_instruction p = parser.parse(g.text);
-    const auto ok = compare_fields(p, g.gold);
-    ++ev.sentences;
-    for (std::size_t f = 0; f < parser_field_count; ++f) ev.correct[f] += ok[f] ? 1 : 0;
-    const bool five = ok[0] && ok[1] && ok[2] && ok[3] && ok[5];
-    ev.all_five_correct += five ? 1 : 0;
-    ev.all_six_correct += five && ok[4] ? 1 : 0;
-    ev.invalid += is_valid(p) ? 0 : 1;
-    ++ev.confusion[static_cast<std::size_t>(g.gold.type)][static_cast<std::size_t>(p.type)];
-  }
+  for (const auto& g : goals) detail::tally(ev, parser.parse(g.text), g);
+  return ev;
+}
+
+/// Evaluates the goal + steps parse (statistical_parser::parse(text, steps, ws)) on `goals`; goals
+/// without steps get the goal-only parse.
+[[nodiscard]] inline parser_evaluation evaluate_parser_with_steps(const statistical_parser& parser,
+                                                                  std::span<const labelled_goal> goals) {
+  parser_evaluation ev;
+  parser_workspace ws;
+  for (const auto& g : goals) detail::tally(ev, parser.parse(g.text, g.steps, ws), g);
   return ev;
 }
 

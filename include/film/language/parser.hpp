@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <optional>
 #include <span>
@@ -29,6 +30,7 @@
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 #include <film/config.hpp>
@@ -59,6 +61,9 @@ struct labelled_goal {
   std::string text;          ///< the goal sentence as written by the annotator
   parsed_instruction gold;   ///< ground truth (confidence 1)
   std::string task;          ///< where it came from (e.g. ALFRED task folder), informational
+  /// The annotator's step-by-step instructions (ALFRED `high_descs`), empty when the source has none
+  /// (e.g. train_annotations.jsonl).
+  std::vector<std::string> steps{};
 };
 
 /// Options of train_parser().
@@ -96,6 +101,8 @@ struct parser_workspace {
   std::vector<float> scores;              ///< task_type_count blocks of per-class log-probabilities
   std::vector<std::uint64_t> conjoined;   ///< type-conjoined features of one type
   std::vector<detail::candidate> candidates;  ///< classes mentioned in the sentence
+  std::string step_text;                  ///< the step instructions joined by spaces
+  std::vector<float> step_scores;         ///< the step model's score blocks (its own label order)
 };
 
 namespace detail {
@@ -105,6 +112,30 @@ namespace detail {
   return static_cast<std::int32_t>(std::clamp(q, -1e9, 1e9));
 }
 [[nodiscard]] inline float dequantize_weight(std::int32_t q) noexcept { return static_cast<float>(q) / 100.0f; }
+// Prefixes of the words of the last and the second-to-last step in the step model's input.
+inline constexpr std::array<std::string_view, 2> step_role_prefixes{"zl", "zp"};
+
+// The step model's input: the step instructions joined by spaces, then the words of the last and
+// of the second-to-last step again (FILM's normalisation applied), each prefixed with its role
+// (step_role_prefixes) unless it is a context marker ("put the mug in the sink" → "zlput zlthe
+// zlmug in zlsink"): the receptacle of the final placement is usually named there.
+inline void join_steps(std::span<const std::string> steps, std::string& out) {
+  out.clear();
+  for (const auto& s : steps) {
+    out += s;
+    out += ' ';
+  }
+  std::vector<std::string_view> words;
+  for (std::size_t r = 0; r < step_role_prefixes.size() && r < steps.size(); ++r) {
+    const std::string key = film_instruction_key(steps[steps.size() - 1 - r]);
+    split_words(key, words);
+    for (const auto w : words) {
+      if (!is_context_marker(w)) out += step_role_prefixes[r];
+      out += w;
+      out += ' ';
+    }
+  }
+}
 // The value of field f in a gold instruction (parent alias applied).
 [[nodiscard]] inline std::int32_t field_value(const parsed_instruction& g, parser_field f) noexcept {
   switch (f) {
@@ -159,11 +190,93 @@ class statistical_parser {
     return decode(ws.scores);
   }
 
+  /// Parses a goal sentence with the annotator's step-by-step instructions (ALFRED `high_descs`,
+  /// FILM's "appended" setting). The steps' evidence comes from the step model (has_step_model());
+  /// the decoding is the same joint, constrained decoding as parse(goal), so the result is always a
+  /// valid tuple. Empty `steps`, or a parser without a step model, give exactly parse(goal, ws).
+  /// Never throws for unusual text (empty, unknown words, non-ASCII).
+  /// @throws std::logic_error when the parser is empty.
+  [[nodiscard]] parsed_instruction parse(std::string_view goal, std::span<const std::string> steps, parser_workspace& ws) const {
+    if (empty()) detail::raise<std::logic_error>("film::statistical_parser::parse(): no model loaded");
+    field_log_probabilities(goal, steps, ws);
+    return decode(ws.scores);
+  }
+
+  /// As parse(goal, steps, ws) with the parser's internal workspace (needs exclusive access).
+  [[nodiscard]] parsed_instruction parse(std::string_view goal, std::span<const std::string> steps) {
+    return parse(goal, steps, ws_);
+  }
+
+  /// True when the parser has a step model (parse(goal, steps) then uses the steps).
+  [[nodiscard]] bool has_step_model() const noexcept { return step_model_ != nullptr; }
+  /// The step model (a statistical_parser trained on the joined step instructions), or nullptr.
+  [[nodiscard]] const statistical_parser* step_model() const noexcept { return step_model_.get(); }
+  /// Per field (parser_field order), the weight of the step model's log-probabilities added to the
+  /// goal model's.
+  [[nodiscard]] std::array<float, parser_field_count> step_weights() const noexcept { return step_weight_; }
+
+  /// Attaches a step model (trained by train_step_parser()) whose per-field log-probabilities, times
+  /// `weights[f]` for field f (parser_field order), are added to the goal model's before the joint
+  /// decoding. Labels the step model lacks get its lowest log-probability of that field.
+  /// @throws std::invalid_argument for an empty step model, one with its own step model, or negative
+  /// / non-finite weights.
+  void set_step_model(statistical_parser steps, const std::array<double, parser_field_count>& weights) {
+    detail::require(!steps.empty(), "film::statistical_parser::set_step_model(): steps is empty, expected a trained model");
+    detail::require(!steps.has_step_model(), "film::statistical_parser::set_step_model(): the step model has a step model itself");
+    set_step_weights(weights);
+    step_index_.assign(class_count(), -1);
+    for (std::size_t f = 0; f < parser_field_count; ++f) {
+      const auto& own = labels_[f];
+      const auto& other = steps.labels_[f];
+      for (std::size_t k = 0; k < own.size(); ++k) {
+        const auto it = std::find(other.begin(), other.end(), own[k]);
+        if (it != other.end()) step_index_[offset_[f] + k] = static_cast<int>(steps.offset_[f] + static_cast<std::size_t>(it - other.begin()));
+      }
+    }
+    step_model_ = std::make_shared<const statistical_parser>(std::move(steps));
+  }
+
+  /// Changes the step weights (see set_step_model()). @throws std::invalid_argument for negative or
+  /// non-finite weights.
+  void set_step_weights(const std::array<double, parser_field_count>& weights) {
+    for (std::size_t f = 0; f < parser_field_count; ++f)
+      detail::require(std::isfinite(weights[f]) && weights[f] >= 0, "film::statistical_parser::set_step_weights(): weight of ",
+                      to_string(static_cast<parser_field>(f)), " is ", weights[f], ", expected a finite number >= 0");
+    for (std::size_t f = 0; f < parser_field_count; ++f) step_weight_[f] = static_cast<float>(weights[f]);
+  }
+
+  /// As field_log_probabilities(goal, ws), plus the step model's weighted log-probabilities of the
+  /// joined `steps` (nothing added when `steps` is empty or there is no step model).
+  void field_log_probabilities(std::string_view goal, std::span<const std::string> steps, parser_workspace& ws) const {
+    field_log_probabilities(goal, ws);
+    if (steps.empty() || !step_model_) return;
+    detail::join_steps(steps, ws.step_text);
+    step_model_->score_text(ws.step_text, ws, ws.step_scores);
+    const std::size_t g = class_count(), sg = step_model_->class_count();
+    for (std::size_t t = 0; t < task_type_count; ++t) {
+      float* b = ws.scores.data() + t * g;
+      const float* s = ws.step_scores.data() + t * sg;
+      for (std::size_t f = 0; f < parser_field_count; ++f) {
+        const float w = step_weight_[f];
+        const std::size_t so = step_model_->offset_[f], se = step_model_->offset_[f + 1];
+        const float floor_score = *std::min_element(s + so, s + se);
+        for (std::size_t k = offset_[f]; k < offset_[f + 1]; ++k) {
+          const int si = step_index_[k];
+          b[k] += w * (si >= 0 ? s[static_cast<std::size_t>(si)] : floor_score);
+        }
+      }
+    }
+  }
+
   /// Fills `ws.scores` with the per-field log-probabilities of every label, without the joint
   /// decoding (for analysis): one block of class_count() values per task type t (the argument fields
   /// conditioned on t), each block the fields concatenated in parser_field order and labels() order.
-  void field_log_probabilities(std::string_view goal, parser_workspace& ws) const {
-    ws.key = film_instruction_key(goal);
+  void field_log_probabilities(std::string_view goal, parser_workspace& ws) const { score_text(goal, ws, ws.scores); }
+
+ private:
+  // The per-field log-probabilities of `text` into `scores` (ws's other buffers are scratch).
+  void score_text(std::string_view text, parser_workspace& ws, std::vector<float>& scores) const {
+    ws.key = film_instruction_key(text);
     detail::split_words(ws.key, ws.words);
     detail::stem_words(ws.words, ws.stem_text, ws.stems);
     ws.features.clear();
@@ -173,18 +286,20 @@ class statistical_parser {
     std::sort(ws.features.begin(), ws.features.end());
     ws.features.erase(std::unique(ws.features.begin(), ws.features.end()), ws.features.end());
     const std::size_t g = offset_.back();
-    ws.scores.assign(g * task_type_count, 0.0f);
-    accumulate(ws.features, ws.scores.data());
-    for (std::size_t t = 1; t < task_type_count; ++t) std::copy_n(ws.scores.data(), g, ws.scores.data() + t * g);
+    scores.assign(g * task_type_count, 0.0f);
+    accumulate(ws.features, scores.data());
+    for (std::size_t t = 1; t < task_type_count; ++t) std::copy_n(scores.data(), g, scores.data() + t * g);
     detail::find_candidates(ws.stems, lexicon_, ws.candidates);
     for (std::size_t t = 0; t < task_type_count; ++t) {
       detail::conjoin(ws.features, t, ws.conjoined);
-      float* block = ws.scores.data() + t * g;
+      float* block = scores.data() + t * g;
       accumulate(ws.conjoined, block);
       add_candidate_scores(ws.candidates, t, block);
       for (std::size_t f = 0; f < parser_field_count; ++f) log_softmax(block + offset_[f], offset_[f + 1] - offset_[f]);
     }
   }
+
+ public:
 
   /// The tuple-prior term the decoder adds to the score of instruction `x`: λ·log P(x) (or λ·PMI,
   /// parser_training_options), P the smoothed frequency of x's tuple among the training sentences.
@@ -205,8 +320,27 @@ class statistical_parser {
   [[nodiscard]] std::size_t class_count() const noexcept { return offset_.back(); }
 
   /// The model as text (the format of save()).
+  /// Format 3 is a goal model; format 4 is a goal model followed by `steps <6 weights>` (parser_field
+  /// order) and the step model (both in the body format of format 3).
   [[nodiscard]] std::string serialize() const {
-    std::string out = "film_statistical_parser 3\n";
+    std::string out = step_model_ ? "film_statistical_parser 4\n" : "film_statistical_parser 3\n";
+    serialize_body(out);
+    if (step_model_) {
+      char wbuf[32];
+      out += "steps";
+      for (const float w : step_weight_) {
+        out += ' ';
+        const auto r = std::to_chars(wbuf, wbuf + sizeof wbuf, w);
+        out.append(wbuf, r.ptr);
+      }
+      out += '\n';
+      step_model_->serialize_body(out);
+    }
+    return out;
+  }
+
+ private:
+  void serialize_body(std::string& out) const {
     for (std::size_t f = 0; f < parser_field_count; ++f) {
       out += "labels ";
       out += to_string(static_cast<parser_field>(f));
@@ -269,8 +403,9 @@ class statistical_parser {
       out += std::to_string(tuple_count_[i]) + '\n';
     }
     out += "end\n";
-    return out;
   }
+
+ public:
 
   /// Writes the model to `path`. @throws std::runtime_error naming the file when it cannot be written.
   void save(const std::filesystem::path& path) const {
@@ -283,7 +418,6 @@ class statistical_parser {
   /// Reads a model written by serialize(). @throws std::runtime_error naming `source`, the line and
   /// the field for malformed text.
   [[nodiscard]] static statistical_parser deserialize(std::string_view text, std::string_view source = "<string>") {
-    statistical_parser p;
     std::size_t pos = 0, line_no = 0;
     const auto fail = [&](std::string_view what) {
       detail::raise<std::runtime_error>("film::statistical_parser::deserialize(): ", source, " line ", line_no, ": ", what);
@@ -298,114 +432,136 @@ class statistical_parser {
     };
     std::vector<std::string_view> tok;
     detail::split_words(next_line(), tok);
-    if (tok.size() != 2 || tok[0] != "film_statistical_parser" || tok[1] != "3") fail("expected header 'film_statistical_parser 3'");
-    for (std::size_t f = 0; f < parser_field_count; ++f) {
-      const auto field = static_cast<parser_field>(f);
-      detail::split_words(next_line(), tok);
-      if (tok.size() < 3 || tok[0] != "labels" || tok[1] != to_string(field))
-        fail(detail::concat("expected 'labels ", to_string(field), " <n> ...'"));
-      const std::size_t n = parse_count(tok[2], fail);
-      if (tok.size() != n + 3 || n == 0 || n > 255) fail(detail::concat("field ", to_string(field), ": bad label count"));
-      for (std::size_t i = 0; i < n; ++i) {
-        const auto l = parse_label(field, tok[3 + i]);
-        if (!l) fail(detail::concat("field ", to_string(field), ": unknown label '", tok[3 + i], "'"));
-        p.labels_[f].push_back(*l);
-      }
-    }
-    p.compute_offsets();
-    detail::split_words(next_line(), tok);
-    if (tok.size() != 2 || tok[0] != "features") fail("expected 'features <n>'");
-    const std::size_t nf = parse_count(tok[1], fail);
-    p.feature_hash_.reserve(nf);
-    p.row_begin_.reserve(nf + 1);
-    p.row_begin_.push_back(0);
-    for (std::size_t r = 0; r < nf; ++r) {
-      detail::split_words(next_line(), tok);
-      if (tok.empty()) fail("empty feature line");
-      std::uint64_t h = 0;
-      const auto [ph, eh] = std::from_chars(tok[0].data(), tok[0].data() + tok[0].size(), h, 16);
-      if (eh != std::errc{} || ph != tok[0].data() + tok[0].size()) fail("feature hash is not hexadecimal");
-      if (!p.feature_hash_.empty() && h <= p.feature_hash_.back()) fail("feature hashes not strictly increasing");
-      p.feature_hash_.push_back(h);
-      for (std::size_t i = 1; i < tok.size(); ++i) {
-        const auto colon = tok[i].find(':');
-        if (colon == std::string_view::npos) fail("weight entry is not <class>:<weight>");
-        unsigned cls = 0;
-        std::int32_t q = 0;
-        const auto a = tok[i].substr(0, colon), b = tok[i].substr(colon + 1);
-        const auto [pa, ea] = std::from_chars(a.data(), a.data() + a.size(), cls);
-        const auto [pb, eb] = std::from_chars(b.data(), b.data() + b.size(), q);
-        if (ea != std::errc{} || pa != a.data() + a.size() || cls >= p.offset_.back()) fail("bad class index in weight entry");
-        if (eb != std::errc{} || pb != b.data() + b.size()) fail("bad weight value");
-        p.entry_class_.push_back(static_cast<std::uint16_t>(cls));
-        p.entry_weight_.push_back(detail::dequantize_weight(q));
-      }
-      p.row_begin_.push_back(static_cast<std::uint32_t>(p.entry_class_.size()));
-    }
-    detail::split_words(next_line(), tok);
-    if (tok.size() != 2 || tok[0] != "lexicon") fail("expected 'lexicon <n>'");
-    const std::size_t nl = parse_count(tok[1], fail);
-    for (std::size_t i = 0; i < nl; ++i) {
-      detail::split_words(next_line(), tok);
-      if (tok.size() != 3) fail("lexicon entry is not '<hash> <class> <strength>'");
-      detail::lexicon_entry e;
-      const auto [ph, eh] = std::from_chars(tok[0].data(), tok[0].data() + tok[0].size(), e.key, 16);
-      if (eh != std::errc{} || ph != tok[0].data() + tok[0].size()) fail("lexicon hash is not hexadecimal");
-      const auto c = find_alfred_class(tok[1]);
-      if (!c) fail(detail::concat("lexicon class '", tok[1], "' is not an ALFRED class"));
-      e.cls = *c;
-      const auto [ps, es] = std::from_chars(tok[2].data(), tok[2].data() + tok[2].size(), e.strength);
-      if (es != std::errc{} || ps != tok[2].data() + tok[2].size()) fail("bad lexicon strength");
-      if (!p.lexicon_.empty() && !(p.lexicon_.back() < e)) fail("lexicon entries not sorted");
-      p.lexicon_.push_back(e);
-    }
-    detail::split_words(next_line(), tok);
-    const std::size_t nc = p.candidate_fields.size() * task_type_count * detail::candidate_feature_count;
-    if (tok.size() != 2 || tok[0] != "candidates" || parse_count(tok[1], fail) != nc)
-      fail(detail::concat("expected 'candidates ", nc, "'"));
-    while (p.candidate_w_.size() < nc) {
-      detail::split_words(next_line(), tok);
-      for (const auto t : tok) {
-        std::int32_t q = 0;
-        const auto [pw, ew] = std::from_chars(t.data(), t.data() + t.size(), q);
-        if (ew != std::errc{} || pw != t.data() + t.size()) fail("bad candidate weight");
-        p.candidate_w_.push_back(detail::dequantize_weight(q));
-      }
-    }
-    if (p.candidate_w_.size() != nc) fail("wrong number of candidate weights");
-    p.build_class_index();
-    p.build_tuples();
-    detail::split_words(next_line(), tok);
-    if (tok.size() != 5 || tok[0] != "tuple_prior" || (tok[3] != "log" && tok[3] != "pmi"))
-      fail("expected 'tuple_prior <weight> <smoothing> log|pmi <n>'");
-    {
-      const auto [pw, ew] = std::from_chars(tok[1].data(), tok[1].data() + tok[1].size(), p.prior_.weight);
-      const auto [ps, es] = std::from_chars(tok[2].data(), tok[2].data() + tok[2].size(), p.prior_.smoothing);
-      if (ew != std::errc{} || pw != tok[1].data() + tok[1].size() || !(p.prior_.weight >= 0)) fail("bad tuple prior weight");
-      if (es != std::errc{} || ps != tok[2].data() + tok[2].size() || !(p.prior_.smoothing > 0)) fail("bad tuple prior smoothing");
-    }
-    p.prior_.pmi = tok[3] == "pmi";
-    const std::size_t nt = parse_count(tok[4], fail);
-    p.tuple_count_.assign(p.valid_tuple_count(), 0);
-    for (std::size_t i = 0; i < nt; ++i) {
-      detail::split_words(next_line(), tok);
-      if (tok.size() != parser_field_count + 1) fail("tuple line is not '<type> <object> <parent> <mrecep> <toggle> <sliced> <count>'");
-      std::array<std::uint8_t, parser_field_count> idx{};
+    if (tok.size() != 2 || tok[0] != "film_statistical_parser" || (tok[1] != "3" && tok[1] != "4"))
+      fail("expected header 'film_statistical_parser 3' or 'film_statistical_parser 4'");
+    const bool with_steps = tok[1] == "4";
+    const auto read_model = [&](statistical_parser& p) {
       for (std::size_t f = 0; f < parser_field_count; ++f) {
-        const auto l = parse_label(static_cast<parser_field>(f), tok[f]);
-        const auto& L = p.labels_[f];
-        const auto it = l ? std::find(L.begin(), L.end(), *l) : L.end();
-        if (it == L.end()) fail(detail::concat("tuple: unknown ", to_string(static_cast<parser_field>(f)), " label '", tok[f], "'"));
-        idx[f] = static_cast<std::uint8_t>(it - L.begin());
+        const auto field = static_cast<parser_field>(f);
+        detail::split_words(next_line(), tok);
+        if (tok.size() < 3 || tok[0] != "labels" || tok[1] != to_string(field))
+          fail(detail::concat("expected 'labels ", to_string(field), " <n> ...'"));
+        const std::size_t n = parse_count(tok[2], fail);
+        if (tok.size() != n + 3 || n == 0 || n > 255) fail(detail::concat("field ", to_string(field), ": bad label count"));
+        for (std::size_t i = 0; i < n; ++i) {
+          const auto l = parse_label(field, tok[3 + i]);
+          if (!l) fail(detail::concat("field ", to_string(field), ": unknown label '", tok[3 + i], "'"));
+          p.labels_[f].push_back(*l);
+        }
       }
-      const std::size_t ti = p.find_tuple(idx);
-      if (ti == p.valid_tuple_count()) fail("tuple is not a valid instruction");
-      p.tuple_count_[ti] = static_cast<std::uint32_t>(parse_count(tok[parser_field_count], fail));
+      p.compute_offsets();
+      detail::split_words(next_line(), tok);
+      if (tok.size() != 2 || tok[0] != "features") fail("expected 'features <n>'");
+      const std::size_t nf = parse_count(tok[1], fail);
+      p.feature_hash_.reserve(nf);
+      p.row_begin_.reserve(nf + 1);
+      p.row_begin_.push_back(0);
+      for (std::size_t r = 0; r < nf; ++r) {
+        detail::split_words(next_line(), tok);
+        if (tok.empty()) fail("empty feature line");
+        std::uint64_t h = 0;
+        const auto [ph, eh] = std::from_chars(tok[0].data(), tok[0].data() + tok[0].size(), h, 16);
+        if (eh != std::errc{} || ph != tok[0].data() + tok[0].size()) fail("feature hash is not hexadecimal");
+        if (!p.feature_hash_.empty() && h <= p.feature_hash_.back()) fail("feature hashes not strictly increasing");
+        p.feature_hash_.push_back(h);
+        for (std::size_t i = 1; i < tok.size(); ++i) {
+          const auto colon = tok[i].find(':');
+          if (colon == std::string_view::npos) fail("weight entry is not <class>:<weight>");
+          unsigned cls = 0;
+          std::int32_t q = 0;
+          const auto a = tok[i].substr(0, colon), b = tok[i].substr(colon + 1);
+          const auto [pa, ea] = std::from_chars(a.data(), a.data() + a.size(), cls);
+          const auto [pb, eb] = std::from_chars(b.data(), b.data() + b.size(), q);
+          if (ea != std::errc{} || pa != a.data() + a.size() || cls >= p.offset_.back()) fail("bad class index in weight entry");
+          if (eb != std::errc{} || pb != b.data() + b.size()) fail("bad weight value");
+          p.entry_class_.push_back(static_cast<std::uint16_t>(cls));
+          p.entry_weight_.push_back(detail::dequantize_weight(q));
+        }
+        p.row_begin_.push_back(static_cast<std::uint32_t>(p.entry_class_.size()));
+      }
+      detail::split_words(next_line(), tok);
+      if (tok.size() != 2 || tok[0] != "lexicon") fail("expected 'lexicon <n>'");
+      const std::size_t nl = parse_count(tok[1], fail);
+      for (std::size_t i = 0; i < nl; ++i) {
+        detail::split_words(next_line(), tok);
+        if (tok.size() != 3) fail("lexicon entry is not '<hash> <class> <strength>'");
+        detail::lexicon_entry e;
+        const auto [ph, eh] = std::from_chars(tok[0].data(), tok[0].data() + tok[0].size(), e.key, 16);
+        if (eh != std::errc{} || ph != tok[0].data() + tok[0].size()) fail("lexicon hash is not hexadecimal");
+        const auto c = find_alfred_class(tok[1]);
+        if (!c) fail(detail::concat("lexicon class '", tok[1], "' is not an ALFRED class"));
+        e.cls = *c;
+        const auto [ps, es] = std::from_chars(tok[2].data(), tok[2].data() + tok[2].size(), e.strength);
+        if (es != std::errc{} || ps != tok[2].data() + tok[2].size()) fail("bad lexicon strength");
+        if (!p.lexicon_.empty() && !(p.lexicon_.back() < e)) fail("lexicon entries not sorted");
+        p.lexicon_.push_back(e);
+      }
+      detail::split_words(next_line(), tok);
+      const std::size_t nc = p.candidate_fields.size() * task_type_count * detail::candidate_feature_count;
+      if (tok.size() != 2 || tok[0] != "candidates" || parse_count(tok[1], fail) != nc)
+        fail(detail::concat("expected 'candidates ", nc, "'"));
+      while (p.candidate_w_.size() < nc) {
+        detail::split_words(next_line(), tok);
+        for (const auto t : tok) {
+          std::int32_t q = 0;
+          const auto [pw, ew] = std::from_chars(t.data(), t.data() + t.size(), q);
+          if (ew != std::errc{} || pw != t.data() + t.size()) fail("bad candidate weight");
+          p.candidate_w_.push_back(detail::dequantize_weight(q));
+        }
+      }
+      if (p.candidate_w_.size() != nc) fail("wrong number of candidate weights");
+      p.build_class_index();
+      p.build_tuples();
+      detail::split_words(next_line(), tok);
+      if (tok.size() != 5 || tok[0] != "tuple_prior" || (tok[3] != "log" && tok[3] != "pmi"))
+        fail("expected 'tuple_prior <weight> <smoothing> log|pmi <n>'");
+      {
+        const auto [pw, ew] = std::from_chars(tok[1].data(), tok[1].data() + tok[1].size(), p.prior_.weight);
+        const auto [ps, es] = std::from_chars(tok[2].data(), tok[2].data() + tok[2].size(), p.prior_.smoothing);
+        if (ew != std::errc{} || pw != tok[1].data() + tok[1].size() || !(p.prior_.weight >= 0)) fail("bad tuple prior weight");
+        if (es != std::errc{} || ps != tok[2].data() + tok[2].size() || !(p.prior_.smoothing > 0)) fail("bad tuple prior smoothing");
+      }
+      p.prior_.pmi = tok[3] == "pmi";
+      const std::size_t nt = parse_count(tok[4], fail);
+      p.tuple_count_.assign(p.valid_tuple_count(), 0);
+      for (std::size_t i = 0; i < nt; ++i) {
+        detail::split_words(next_line(), tok);
+        if (tok.size() != parser_field_count + 1) fail("tuple line is not '<type> <object> <parent> <mrecep> <toggle> <sliced> <count>'");
+        std::array<std::uint8_t, parser_field_count> idx{};
+        for (std::size_t f = 0; f < parser_field_count; ++f) {
+          const auto l = parse_label(static_cast<parser_field>(f), tok[f]);
+          const auto& L = p.labels_[f];
+          const auto it = l ? std::find(L.begin(), L.end(), *l) : L.end();
+          if (it == L.end()) fail(detail::concat("tuple: unknown ", to_string(static_cast<parser_field>(f)), " label '", tok[f], "'"));
+          idx[f] = static_cast<std::uint8_t>(it - L.begin());
+        }
+        const std::size_t ti = p.find_tuple(idx);
+        if (ti == p.valid_tuple_count()) fail("tuple is not a valid instruction");
+        p.tuple_count_[ti] = static_cast<std::uint32_t>(parse_count(tok[parser_field_count], fail));
+      }
+      p.build_tuple_bonus();
+      detail::split_words(next_line(), tok);
+      if (tok.size() != 1 || tok[0] != "end") fail("expected 'end'");
+    };
+    statistical_parser model;
+    read_model(model);
+    if (with_steps) {
+      detail::split_words(next_line(), tok);
+      if (tok.size() != parser_field_count + 1 || tok[0] != "steps") fail("expected 'steps <6 weights>'");
+      std::array<double, parser_field_count> w{};
+      for (std::size_t f = 0; f < parser_field_count; ++f) {
+        const auto t = tok[f + 1];
+        float v = 0;
+        const auto [pv, ev] = std::from_chars(t.data(), t.data() + t.size(), v);
+        if (ev != std::errc{} || pv != t.data() + t.size() || !std::isfinite(v) || !(v >= 0))
+          fail(detail::concat("step weight '", t, "' is not a finite number >= 0"));
+        w[f] = v;
+      }
+      statistical_parser steps;
+      read_model(steps);
+      model.set_step_model(std::move(steps), w);
     }
-    p.build_tuple_bonus();
-    detail::split_words(next_line(), tok);
-    if (tok.size() != 1 || tok[0] != "end") fail("expected 'end'");
-    return p;
+    return model;
   }
 
   /// Loads a model file written by save(). @throws std::runtime_error naming the file when it cannot
@@ -659,6 +815,9 @@ class statistical_parser {
   std::vector<std::uint32_t> tuple_count_;                               // training sentences per valid tuple
   std::vector<float> tuple_bonus_;                                       // prior term per valid tuple
   std::array<std::array<int, alfred_class_count>, parser_field_count> class_index_{};  // class id → label index or -1
+  std::shared_ptr<const statistical_parser> step_model_;  // model of the joined step instructions, or null
+  std::array<float, parser_field_count> step_weight_{};    // per field, the weight of its log-probabilities
+  std::vector<int> step_index_;                            // own label index → step model's label index or -1
   parser_workspace ws_;
 };
 
@@ -973,6 +1132,23 @@ inline statistical_parser train_parser(std::span<const labelled_goal> data, cons
   }
   for (auto& v : p.candidate_w_) v = detail::dequantize_weight(detail::quantize_weight(v));
   return p;
+}
+
+/// Trains the step model of statistical_parser::set_step_model(): train_parser() on the step
+/// instructions (labelled_goal::steps) of `data` joined by spaces, with the goals' gold labels;
+/// goals without steps are skipped. Deterministic for a seed.
+/// @throws std::invalid_argument when no goal has steps, or as train_parser().
+inline statistical_parser train_step_parser(std::span<const labelled_goal> data, const parser_training_options& options = {}) {
+  std::vector<labelled_goal> joined;
+  for (const auto& g : data) {
+    if (g.steps.empty()) continue;
+    labelled_goal j{{}, g.gold, g.task};
+    detail::join_steps(g.steps, j.text);
+    joined.push_back(std::move(j));
+  }
+  detail::require(!joined.empty(), "film::train_step_parser(): none of the ", data.size(),
+                  " goals has steps, expected labelled_goal::steps (ALFRED high_descs)");
+  return train_parser(joined, options);
 }
 
 FILM_END_NAMESPACE
