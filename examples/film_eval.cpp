@@ -3,6 +3,8 @@
 //
 //   film_eval --suite procedural --episodes 70 --threads 2 --out out/eval
 //   film_eval --suite alfred --alfred ../shared/data/alfred --split valid_seen --language parser
+//   film_eval ... --language parser --steps     (the parser also reads the step-by-step instructions)
+//   film_eval ... --language film --film-predictions ../shared/data/film/film_instruction2params/instruction2_params_val_seen_appended.json
 //   film_eval ... --perception degraded --search uniform --shard 0/4
 //
 // Writes <out>/episodes.jsonl (one line per episode, resumable: finished episodes are skipped on
@@ -17,6 +19,7 @@
 #include <film/eval/report.hpp>
 #include <film/eval/runner.hpp>
 #include <film/io/png.hpp>
+#include <film/language/film_predictions.hpp>
 #include <film/language/parser.hpp>
 #include <film/perception/degraded.hpp>
 #include <film/perception/ground_truth.hpp>
@@ -35,6 +38,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -50,6 +54,8 @@ struct settings {
   std::uint64_t seed = 1;
   std::string perception = "gt";
   std::string language = "gt";
+  bool steps = false;  // give the parser ALFRED's step-by-step instructions (FILM's "appended" setting)
+  std::string film_predictions;  // --language film: FILM's instruction2params table
   std::string search = "prior";
   std::size_t threads = 1;
   std::string out = "out/eval";
@@ -88,20 +94,39 @@ std::vector<alfred_entry> list_alfred(const fs::path& root, const std::string& s
   return out;
 }
 
-// The parser is loaded once and shared read-only by every episode (each call uses its own workspace).
-struct shared_parser {
+// The language backends are loaded once and shared read-only by every episode.
+struct shared_parser {  // film's statistical parser (each call uses its own workspace)
   std::shared_ptr<const film::statistical_parser> model;
   film::parsed_instruction parse(std::string_view goal) {
     film::parser_workspace ws;
     return model->parse(goal, ws);
+  }
+  film::parsed_instruction parse(std::string_view goal, std::span<const std::string> steps) {
+    film::parser_workspace ws;
+    return model->parse(goal, steps, ws);
+  }
+};
+
+struct shared_film_table {  // FILM's precomputed BERT predictions
+  std::shared_ptr<const film::film_prediction_parser> table;
+  film::parsed_instruction parse(std::string_view goal) const { return table->parse(goal); }
+};
+
+struct language_backends {
+  std::shared_ptr<const film::statistical_parser> parser;
+  std::shared_ptr<const film::film_prediction_parser> film_table;
+  // With --language gt the parser slot is never called.
+  film::any_instruction_parser make() const {
+    if (parser) return film::any_instruction_parser{shared_parser{parser}};
+    if (film_table) return film::any_instruction_parser{shared_film_table{film_table}};
+    return film::any_instruction_parser{film::testing::instruction_parser_archetype{}};
   }
 };
 
 using eval_agent = film::agent<film::any_depth_estimator, film::any_segmenter, film::any_instruction_parser,
                                film::any_search_policy<8>>;
 
-eval_agent make_agent(const settings& s, const std::shared_ptr<const film::statistical_parser>& parser,
-                      std::uint64_t seed) {
+eval_agent make_agent(const settings& s, const language_backends& language, std::uint64_t seed) {
   // FILM's configuration, with the environment's success flag (presets::film_sim() says why).
   film::agent_config cfg = film::presets::film_sim();
   if (s.search == "none") {  // FILM without its semantic search policy (presets::film_alfred_without_policy())
@@ -122,8 +147,7 @@ eval_agent make_agent(const settings& s, const std::shared_ptr<const film::stati
   } else if (s.perception == "rgb") {
     seg = film::any_segmenter{film::colour_segmenter{}};
   }
-  film::any_instruction_parser p = parser ? film::any_instruction_parser{shared_parser{parser}}
-                                          : film::any_instruction_parser{film::testing::instruction_parser_archetype{}};
+  film::any_instruction_parser p = language.make();
   film::any_search_policy<8> q = s.search == "prior" ? film::any_search_policy<8>{film::receptacle_prior_search<8>{}}
                                                      : film::any_search_policy<8>{film::uniform_search<8>{}};
   return eval_agent(std::move(depth), std::move(seg), std::move(p), std::move(q), cfg);
@@ -176,13 +200,20 @@ int main(int argc, char** argv) {
   app.add_option("--episodes", s.episodes, "number of episodes (default: 70 procedural, all ALFRED)");
   app.add_option("--seed", s.seed, "run seed (episode k uses derive_seed(seed, k))")->capture_default_str();
   app.add_option("--perception", s.perception, "gt | degraded | rgb")->check(CLI::IsMember({"gt", "degraded", "rgb"}));
-  app.add_option("--language", s.language, "gt | parser")->check(CLI::IsMember({"gt", "parser"}));
+  app.add_option("--language", s.language, "gt | parser (film's) | film (FILM's BERT predictions, --film-predictions)")
+      ->check(CLI::IsMember({"gt", "parser", "film"}));
+  app.add_flag("--steps", s.steps,
+               "with --language parser: the parser also reads ALFRED's step-by-step instructions (high_descs; "
+               "FILM's \"appended\" setting)");
   app.add_option("--search", s.search, "prior | uniform | none")->check(CLI::IsMember({"prior", "uniform", "none"}));
   app.add_option("--threads", s.threads, "worker threads")->capture_default_str();
   app.add_option("--out", s.out, "output folder")->capture_default_str();
   app.add_option("--shard", s.shard, "run only shard i of n (episode k belongs to shard k % n)")->capture_default_str();
   app.add_flag("--fresh", s.fresh, "start a new episodes.jsonl instead of resuming");
   app.add_option("--pictures", s.pictures, "episodes (of this shard) to draw")->capture_default_str();
+  app.add_option("--film-predictions", s.film_predictions,
+                 "with --language film: FILM's instruction2params JSON for the split (e.g. "
+                 "instruction2_params_val_seen_appended.json)");
   app.add_option("--parser-model", s.parser_model, "instruction parser model (default: data/language/alfred_parser.txt)");
   app.add_flag("--quiet", s.quiet, "no progress bar");
   app.add_option("--planner", s.planner,
@@ -194,12 +225,20 @@ int main(int argc, char** argv) {
   try {
     const fs::path out_dir(s.out);
     fs::create_directories(out_dir);
-    std::shared_ptr<const film::statistical_parser> parser;
+    if (s.steps && (s.language != "parser" || s.suite != "alfred"))
+      throw std::invalid_argument("film_eval: --steps needs --language parser and --suite alfred (procedural "
+                                  "episodes have no step-by-step instructions)");
+    if ((s.language == "film") != !s.film_predictions.empty())
+      throw std::invalid_argument("film_eval: --language film and --film-predictions FILE go together");
+    language_backends language;
     if (s.language == "parser") {
       const fs::path model = s.parser_model.empty()
                                  ? fs::path(__FILE__).parent_path().parent_path() / "data/language/alfred_parser.txt"
                                  : fs::path(s.parser_model);
-      parser = std::make_shared<const film::statistical_parser>(film::statistical_parser::load(model));
+      language.parser = std::make_shared<const film::statistical_parser>(film::statistical_parser::load(model));
+    } else if (s.language == "film") {
+      language.film_table =
+          std::make_shared<const film::film_prediction_parser>(film::film_prediction_parser::load(s.film_predictions));
     }
     std::vector<alfred_entry> alfred;
     if (s.suite == "alfred") {
@@ -213,6 +252,7 @@ int main(int argc, char** argv) {
 
     film::sim_episode_options eo;
     eo.ground_truth_language = s.language == "gt";
+    eo.step_instructions = s.steps;
 
     const auto run_one = [&](const film::episode_context& ctx) {
       film::sim::scene scene;
@@ -228,7 +268,7 @@ int main(int argc, char** argv) {
         scene = std::move(ep.start);
         id = scene.goal.task_id;
       }
-      auto agent = make_agent(s, parser, ctx.seed);
+      auto agent = make_agent(s, language, ctx.seed);
       film::episode_result r = film::evaluate_sim_episode(scene, agent, ctx.seed, eo);
       r.index = ctx.index;
       r.id = id;
@@ -253,7 +293,7 @@ int main(int argc, char** argv) {
     acc.add(outcome.results);
     nlohmann::json config{{"suite", s.suite},           {"split", s.split},   {"episodes", count},
                           {"seed", s.seed},             {"perception", s.perception},
-                          {"language", s.language},     {"search", s.search}, {"planner", s.planner}, {"threads", s.threads},
+                          {"language", s.language},     {"steps", s.steps},   {"film_predictions", s.film_predictions},   {"search", s.search}, {"planner", s.planner}, {"threads", s.threads},
                           {"shard", s.shard},           {"elapsed_s", outcome.elapsed_s},
                           {"episodes_per_s", outcome.episodes_per_s()}};
     film::write_report(out_dir / "report.json", acc, config);
