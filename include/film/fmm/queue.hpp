@@ -181,6 +181,7 @@ class basic_untidy_queue {
       }
     }
     inv_width_ = static_cast<double>(BucketsPerStep) / key_step;
+    width_ = key_step / static_cast<double>(BucketsPerStep);
     current_ = 0;
     size_ = 0;
   }
@@ -192,14 +193,15 @@ class basic_untidy_queue {
     std::uint32_t* head;
     entry* pool;
     std::uint16_t* slot;  // per cell: ring slot of its newest entry, no_slot when not queued
-    std::uint64_t current;
+    std::int64_t current;  // signed: one-instruction conversions to and from double on x86-64
     std::size_t size;
     double inv_width;
+    double width;
     std::uint32_t free;
     std::uint32_t used;
     std::uint32_t capacity;
 
-    static constexpr std::uint64_t mask = ring_size - 1;
+    static constexpr std::int64_t mask = ring_size - 1;
 
     [[nodiscard]] bool empty() const noexcept { return size == 0; }
     /// Queues `cell` (not queued) with `key`.
@@ -216,8 +218,8 @@ class basic_untidy_queue {
     /// bucket's lower edge. @pre !empty().
     std::uint32_t pop(double& key) noexcept {
       for (;;) {
-        std::uint64_t s = current & mask;
-        while (head[s] == nil) s = ++current & mask;
+        auto s = static_cast<std::size_t>(current & mask);
+        while (head[s] == nil) s = static_cast<std::size_t>(++current & mask);
         const std::uint32_t e = head[s];
         const entry en = pool[e];
         head[s] = en.next;
@@ -226,16 +228,16 @@ class basic_untidy_queue {
         if (slot[en.cell] == s) {
           slot[en.cell] = no_slot;
           --size;
-          key = static_cast<double>(current) / inv_width;
+          key = static_cast<double>(current) * width;
           return en.cell;
         }
       }
     }
-    [[nodiscard]] std::uint64_t bucket_of(double key) const noexcept {
+    [[nodiscard]] std::int64_t bucket_of(double key) const noexcept {
       const double q = key * inv_width;
-      const std::uint64_t last = current + mask - 1;  // keep one slot free behind current
+      const std::int64_t last = current + mask - 1;  // keep one slot free behind current
       if (!(q < static_cast<double>(last))) return last;
-      const auto b = static_cast<std::uint64_t>(q);
+      const auto b = static_cast<std::int64_t>(q);  // q >= 0: truncation = floor
       return b < current ? current : b;
     }
     void add(std::uint32_t cell, std::uint16_t s) noexcept {
@@ -256,7 +258,7 @@ class basic_untidy_queue {
     }
     /// Drops every stale entry (at most one entry per queued cell remains, in the same order).
     void compact() noexcept {
-      for (std::uint64_t s = 0; s <= mask; ++s) {
+      for (std::size_t s = 0; s < ring_size; ++s) {
         std::uint32_t* link = head + s;
         for (std::uint32_t e = *link; e != nil;) {
           const std::uint32_t next = pool[e].next;
@@ -275,7 +277,7 @@ class basic_untidy_queue {
   };
   /// The queue's state for a marching loop; valid until the next `reset` or member call.
   [[nodiscard]] ring cursor() noexcept {
-    return {head_.data(), pool_.data(), slot_.data(), current_, size_, inv_width_, free_, used_, capacity_};
+    return {head_.data(), pool_.data(), slot_.data(), current_, size_, inv_width_, width_, free_, used_, capacity_};
   }
   /// Takes back the state of a cursor obtained from `cursor()`.
   void commit(const ring& r) noexcept {
@@ -316,7 +318,8 @@ class basic_untidy_queue {
   std::vector<entry> pool_;
   std::vector<std::uint16_t> slot_;
   double inv_width_ = 1.0;
-  std::uint64_t current_ = 0;
+  double width_ = 1.0;
+  std::int64_t current_ = 0;
   std::size_t size_ = 0;
   std::uint32_t free_ = nil;
   std::uint32_t used_ = 0;
