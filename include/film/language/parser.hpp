@@ -10,6 +10,10 @@
 /// that check_instruction() accepts (templates + ALFRED's compatibility table), plus a prior over the
 /// tuples counted in training, so an impossible parse is never returned. `confidence` is the
 /// probability of that tuple among all valid tuples.
+///
+/// With the annotator's step-by-step instructions (FILM's "appended" setting), parse(goal, steps, ws)
+/// adds the weighted per-field log-probabilities of a step model (a second statistical_parser
+/// trained on the joined steps, train_step_parser()) before the same joint decoding.
 #pragma once
 
 #include <algorithm>
