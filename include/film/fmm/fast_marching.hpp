@@ -392,6 +392,7 @@ struct fmm_core {
         c = static_cast<std::int64_t>(p % ws.stride_) - static_cast<std::int64_t>(fmm_border);
       }
       const auto pp = static_cast<std::ptrdiff_t>(p);
+#pragma GCC unroll 4
       for (int dir = 0; dir < 4; ++dir) {
         const std::ptrdiff_t off = offs[dir];
         const std::ptrdiff_t n = pp + off;
