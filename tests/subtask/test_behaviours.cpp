@@ -198,3 +198,30 @@ TEST_CASE("label_changed_pixels: strided (non-contiguous) views give the same re
   const auto ref = film::testing::reference::label_changes(f.a, f.b, rows, cols);
   CHECK(ws.component_sizes() == ref.sizes);
 }
+
+TEST_CASE("min_capsule_distance: distances to the agent's vertical axis, by hand", "[subtask]") {
+  const auto cam = film::pinhole_camera::from_hfov(3, 3, 90.0);  // f = 1.5 px, centre pixel (1, 1)
+  std::vector<std::uint8_t> m(9, 0);
+  std::vector<float> d(9, std::numeric_limits<float>::quiet_NaN());
+  const auto mask = film::make_view(static_cast<const std::uint8_t*>(m.data()), std::size_t{3}, std::size_t{3});
+  const auto depth = film::make_view(static_cast<const float*>(d.data()), std::size_t{3}, std::size_t{3});
+  CHECK(std::isinf(film::min_capsule_distance(mask, depth, cam, 45.0, 1.55)));  // empty mask
+  m[4] = 1;  // the centre pixel: the point lies on the optical axis at its depth
+  d[4] = 1.2f;
+  CHECK_THAT(film::min_capsule_distance(mask, depth, cam, 0.0, 1.55), WithinAbs(1.2, 1e-6));  // level: horizontal
+  CHECK_THAT(film::min_capsule_distance(mask, depth, cam, 45.0, 1.55), WithinAbs(1.2 * std::sqrt(0.5), 1e-6));
+  CHECK_THAT(film::min_capsule_distance(mask, depth, cam, 90.0, 1.55), WithinAbs(0.0, 1e-6));  // straight down, above the floor
+  d[4] = 2.0f;  // straight down 2 m from a camera at 1.55 m: 0.45 m below the floor
+  CHECK_THAT(film::min_capsule_distance(mask, depth, cam, 90.0, 1.55), WithinAbs(0.45, 1e-6));
+  d[4] = 1.0f;  // looking 30 degrees up: 0.5 m above the camera, 0.866 m ahead
+  CHECK_THAT(film::min_capsule_distance(mask, depth, cam, -30.0, 1.55), WithinAbs(1.0, 1e-6));
+  m[4] = 0;
+  m[5] = 1;  // row 1, column 2: one focal length / 1.5 to the right at depth 1 (level camera)
+  d[5] = 1.0f;
+  CHECK_THAT(film::min_capsule_distance(mask, depth, cam, 0.0, 1.55), WithinAbs(std::sqrt(1.0 + 1.0 / 2.25), 1e-6));
+  m[3] = 1;  // a NaN depth is ignored
+  CHECK_THAT(film::min_capsule_distance(mask, depth, cam, 0.0, 1.55), WithinAbs(std::sqrt(1.0 + 1.0 / 2.25), 1e-6));
+  const std::vector<float> wrong(4, 1.0f);
+  CHECK_THROWS_AS(film::min_capsule_distance(mask, film::make_view(wrong.data(), std::size_t{2}, std::size_t{2}), cam, 0.0, 1.55),
+                  std::invalid_argument);
+}

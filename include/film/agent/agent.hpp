@@ -352,8 +352,12 @@ class agent {
     decision_facts f;
     f.target_on_map = region_on_map(cls);
     target_mask(cls, mask_buf_);
-    f.target = compute_mask_stats(make_view(static_cast<const std::uint8_t*>(mask_buf_.data()), frame_h_, frame_w_),
-                                  make_view(static_cast<const float*>(depth_buf_.data()), frame_h_, frame_w_));
+    const auto mask = make_view(static_cast<const std::uint8_t*>(mask_buf_.data()), frame_h_, frame_w_);
+    const auto depth = make_view(static_cast<const float*>(depth_buf_.data()), frame_h_, frame_w_);
+    f.target = compute_mask_stats(mask, depth);
+    if (cfg_.visibility_capsule_distance && f.target.pixel_count > 0)  // not FILM's test (agent_config)
+      f.target.min_depth_m = min_capsule_distance(mask, depth, camera_, automaton_.state().horizon_deg,
+                                                  cfg_.projection.camera_height_m);
     return f;
   }
 

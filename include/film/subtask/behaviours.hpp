@@ -16,6 +16,7 @@
 #include <vector>
 
 #include <film/config.hpp>
+#include <film/core/camera.hpp>
 #include <film/core/errors.hpp>
 #include <film/core/strided_view.hpp>
 
@@ -26,7 +27,7 @@ FILM_BEGIN_NAMESPACE
 struct mask_stats {
   std::size_t pixel_count = 0;                                      ///< on-pixels of the mask
   double mean_col_px = 0.0;                                         ///< mean column of the on-pixels, px (0 = left edge)
-  double min_depth_m = std::numeric_limits<double>::infinity();     ///< minimum planar depth over the on-pixels, metres
+  double min_depth_m = std::numeric_limits<double>::infinity();     ///< minimum planar depth over the on-pixels, metres (the agent may replace it by min_capsule_distance())
   friend bool operator==(const mask_stats&, const mask_stats&) = default;
 };
 
@@ -54,6 +55,39 @@ struct mask_stats {
   }
   if (s.pixel_count > 0) s.mean_col_px = col_sum / static_cast<double>(s.pixel_count);
   return s;
+}
+
+/// The smallest distance over the on-pixels of `mask` as ALFRED's (AI2-THOR's) visibility test
+/// measures it: from the agent's vertical axis between the floor and the camera — horizontally for a
+/// point between floor and camera height, otherwise to the nearest end of that segment. Each pixel's
+/// point comes from its planar depth, the pinhole `camera` and the camera's pitch. Not FILM's test
+/// (FILM compares the planar depth itself, §5.2); used with agent_config::visibility_capsule_distance.
+/// @param depth H × W planar depth, metres (NaN ignored). @param horizon_deg camera pitch, degrees,
+/// > 0 looks down. @param camera_height_m camera above the floor, metres.
+/// @return metres; +inf for an empty mask. @throws std::invalid_argument for mismatched shapes.
+/// Complexity: one pass over the mask; allocates nothing.
+[[nodiscard]] inline double min_capsule_distance(const_mask_view mask, const_depth_view depth, const pinhole_camera& camera,
+                                                 double horizon_deg, double camera_height_m) {
+  detail::require(depth.shape[0] == mask.shape[0] && depth.shape[1] == mask.shape[1],
+                  "film::min_capsule_distance(): depth shape ", depth.shape[0], "x", depth.shape[1],
+                  " differs from the mask shape ", mask.shape[0], "x", mask.shape[1]);
+  const double h = deg_to_rad(horizon_deg), ch = std::cos(h), sh = std::sin(h);
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t r = 0; r < mask.shape[0]; ++r) {
+    const double yc = (static_cast<double>(r) - camera.cy_px) / camera.fy_px;  // image down
+    for (std::size_t c = 0; c < mask.shape[1]; ++c) {
+      if (mask(r, c) == 0) continue;
+      const double t = depth(r, c);
+      if (!(t >= 0.0)) continue;  // NaN
+      const double xc = (static_cast<double>(c) - camera.cx_px) / camera.fx_px;
+      const double ahead = t * (ch - yc * sh), right = t * xc;
+      const double up = -t * (yc * ch + sh);  // height relative to the camera
+      const double y = camera_height_m + up;
+      const double off_axis = up > 0.0 ? up : (y < 0.0 ? -y : 0.0);
+      best = std::min(best, std::sqrt(ahead * ahead + right * right + off_axis * off_axis));
+    }
+  }
+  return best;
 }
 
 /// FILM's visibility test (`is_visible_from_mask`, FILM_SPEC §5.2): the mask has at least one pixel
