@@ -16,55 +16,16 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 #include <film/language/alfred_annotations.hpp>
 #include <film/language/evaluation.hpp>
+#include <film/language/film_predictions.hpp>
 #include <film/language/parser.hpp>
 
 namespace {
-
-// FILM's lookup table of BERT predictions, as an InstructionParser (unknown sentences → empty parse).
-struct film_prediction_table {
-  std::unordered_map<std::string, film::parsed_instruction> table;
-  film::parsed_instruction parse(std::string_view goal) {
-    const auto it = table.find(film::film_instruction_key(goal));
-    if (it == table.end()) {
-      film::parsed_instruction none;
-      none.confidence = 0;
-      return none;
-    }
-    return it->second;
-  }
-};
-
-film_prediction_table load_film_predictions(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open '" + path + "'");
-  nlohmann::json j;
-  in >> j;
-  film_prediction_table t;
-  const auto cls = [&](const nlohmann::json& v) {
-    if (v.is_null() || v.get<std::string>().empty()) return film::no_class;
-    return film::alfred_class(v.get<std::string>());
-  };
-  for (const auto& [key, v] : j.items()) {
-    film::parsed_instruction p;
-    p.type = film::from_film_type_label(v.at("task_type").get<int>());
-    p.object_target = cls(v.at("object_target"));
-    p.parent_target = cls(v.at("parent_target"));
-    p.mrecep_target = cls(v.at("mrecep_target"));
-    p.object_sliced = v.at("sliced").get<int>() != 0;
-    // FILM's BERT predicts no toggle target; FILM always uses FloorLamp (FILM_SPEC §4.3).
-    if (p.type == film::task_type::look_at_obj_in_light) p.toggle_target = film::alfred_class("FloorLamp");
-    t.table.emplace(key, p);
-  }
-  return t;
-}
 
 std::string short_type(film::task_type t) {
   constexpr const char* names[] = {"simple", "two", "look", "clean", "heat", "cool", "movable"};
@@ -144,7 +105,7 @@ int main(int argc, char** argv) {
       }
     }
     if (!film_predictions.empty()) {
-      auto film_table = load_film_predictions(film_predictions);
+      const auto film_table = film::film_prediction_parser::load(film_predictions);
       print_report(("FILM BERT predictions on " + split).c_str(), film::evaluate_parser(film_table, goals));
     }
   } catch (const std::exception& e) {
