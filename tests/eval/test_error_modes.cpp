@@ -86,6 +86,22 @@ TEST_CASE("error modes: wrong parse is a language error and precedes everything 
   log.parsed_params = log.ground_truth_params;
   log.parsed_params->object_sliced = true;
   CHECK(film::classify_episode(log).mode == error_mode::language_processing_error);
+  // What FILM's templates do not read is no language error: the lamp (DeskLamp is aliased to
+  // FloorLamp) and Sink for SinkBasin as the parent.
+  log.parsed_params = log.ground_truth_params;
+  log.parsed_params->parent_target = film::alfred_class("Sink");
+  log.ground_truth_params->parent_target = film::alfred_class("SinkBasin");
+  CHECK(film::classify_episode(log).mode != error_mode::language_processing_error);
+  {
+    auto look = log;
+    look.ground_truth_params = params(film::task_type::look_at_obj_in_light, apple, film::no_class);
+    look.ground_truth_params->toggle_target = film::alfred_class("DeskLamp");
+    look.parsed_params = look.ground_truth_params;
+    look.parsed_params->toggle_target = film::alfred_class("FloorLamp");
+    CHECK(film::classify_episode(look).mode != error_mode::language_processing_error);
+    look.parsed_params->object_target = fridge;  // but a wrong object still is
+    CHECK(film::classify_episode(look).mode == error_mode::language_processing_error);
+  }
   // Without ground truth (tests splits) or without a parser, no language error can be decided.
   log.parsed_params->object_sliced = true;
   log.ground_truth_params.reset();

@@ -24,6 +24,7 @@
 #include <film/core/errors.hpp>
 #include <film/core/task.hpp>
 #include <film/core/vocabulary.hpp>
+#include <film/language/templates.hpp>
 
 FILM_BEGIN_NAMESPACE
 
@@ -147,6 +148,20 @@ struct error_diagnosis {
          a.object_sliced == b.object_sliced;
 }
 
+/// True when two parameter sets give FILM's agent the same task: same_task_params() after FILM's
+/// aliases, i.e. parent Sink/Bathtub read as SinkBasin/BathtubBasin (normalize_instruction()) and
+/// DeskLamp read as FloorLamp (FILM's look_at_obj_in_light template toggles FloorLamp, DeskLamp
+/// aliased to it, FILM_SPEC §4.3). A parse that differs from the ground truth only there makes the
+/// agent act exactly as with the ground truth, so it is no language error.
+[[nodiscard]] constexpr bool same_task_for_film(const parsed_instruction& a, const parsed_instruction& b) noexcept {
+  const auto as_film_reads = [](parsed_instruction p) {
+    p = normalize_instruction(p);
+    if (p.toggle_target == template_classes::desk_lamp) p.toggle_target = template_classes::floor_lamp;
+    return p;
+  };
+  return same_task_params(as_film_reads(a), as_film_reads(b));
+}
+
 namespace detail {
 inline std::string class_label(class_id c) {
   if (c >= 0 && static_cast<std::size_t>(c) < alfred_class_count) return std::string(alfred_class_name(c));
@@ -172,7 +187,8 @@ inline std::string class_label(class_id c) {
 /// and `!action_success` during F; *collisions* = decisions with MoveAhead and `!action_success`
 /// during F. The first rule that applies wins (the paper's "earlier error" order, Appendix A.6):
 ///  1. `success` → error_mode::success.
-///  2. both parameter sets are present and differ (same_task_params()) → language_processing_error;
+///  2. both parameter sets are present and differ as FILM reads them (same_task_for_film()) →
+///     language_processing_error;
 ///     also when `subtask_count == 0` or the log is empty (nothing was attempted).
 ///  3. X was never located: X ∈ `classes_in_closed_receptacles` → object_in_closed_receptacle,
 ///     else goal_object_not_found.
@@ -193,7 +209,7 @@ inline std::string class_label(class_id c) {
   if (log.success) return {error_mode::success, "goal conditions satisfied"};
 
   const std::string ended = std::string(" (ended: ") + std::string(to_string(log.end)) + ")";
-  if (log.ground_truth_params && log.parsed_params && !same_task_params(*log.ground_truth_params, *log.parsed_params)) {
+  if (log.ground_truth_params && log.parsed_params && !same_task_for_film(*log.ground_truth_params, *log.parsed_params)) {
     const auto& g = *log.ground_truth_params;
     const auto& p = *log.parsed_params;
     std::string d = "parsed ";
