@@ -1,5 +1,6 @@
 // Tests of film::sim::import_alfred on the real ALFRED sample and on malformed inputs.
 #include <film/sim/alfred_import.hpp>
+#include <film/sim/simulator.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -168,4 +169,81 @@ TEST_CASE("alfred_import: objectIds parse into class and position", "[sim_episod
   CHECK(!film::sim::parse_object_id("Apple|1|2"));
   CHECK(!film::sim::parse_object_id("Apple|a|b|c"));
   CHECK(film::sim::parse_object_id("Unicorn|+00.00|+00.00|+00.00")->first == film::no_class);
+}
+
+namespace {
+// Horizontal distance between two recorded positions (the ids' pivots), metres.
+double planar(film::sim::vec3 a, film::sim::vec3 b) { return std::hypot(a.x - b.x, a.z - b.z); }
+film::sim::vec3 pivot_of(const film::sim::scene_object& o) { return film::sim::parse_object_id(o.id)->second; }
+}  // namespace
+
+TEST_CASE("alfred_import: every sink basin has a faucet behind it that cleans that basin", "[sim_episodes][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  const film::class_id basin = film::alfred_class("SinkBasin"), faucet = film::alfred_class("Faucet");
+  const film::sim::import_options opt;
+  film::sim::import_options without = opt;
+  without.add_missing_faucets = false;
+  std::size_t basins = 0, bare_without_faucet = 0, added = 0, checked_cleaning = 0;
+  const auto faucet_near = [&](const film::sim::scene& s, film::sim::vec3 p) {
+    for (const auto& o : s.objects)
+      if (o.cls == faucet && planar(pivot_of(o), p) < opt.faucet_search_m) return true;
+    return false;
+  };
+  for (const auto& t : all_trajectories(*alfred)) {
+    INFO(t.string());
+    const auto ep = film::sim::import_alfred(t, *alfred / "layouts", opt);
+    const auto bare = film::sim::import_alfred(t, *alfred / "layouts", without);
+    for (const auto& b : ep.start.objects)
+      if (b.cls == basin) {
+        ++basins;
+        CHECK(faucet_near(ep.start, pivot_of(b)));
+        bare_without_faucet += faucet_near(bare.start, pivot_of(b)) ? 0 : 1;
+      }
+    for (const auto& f : ep.start.objects) {
+      if (f.cls != faucet || bare.start.find(f.id) >= 0) continue;  // recorded by the plan
+      ++added;
+      // Added for one basin, at faucet_offset_m behind it: farther than the basin from every free cell.
+      const auto fp = pivot_of(f);
+      std::int32_t own = -1;
+      for (std::size_t k = 0; k < ep.start.objects.size(); ++k)
+        if (ep.start.objects[k].cls == basin && std::abs(planar(pivot_of(ep.start.objects[k]), fp) - opt.faucet_offset_m) < 1e-6)
+          own = static_cast<std::int32_t>(k);
+      REQUIRE(own >= 0);
+      const auto& b = ep.start.objects[static_cast<std::size_t>(own)];
+      const auto bp = pivot_of(b);
+      double df = 1e9, db = 1e9;
+      const auto& g = ep.start.grid;
+      for (std::size_t r = 0; r < g.rows; ++r)
+        for (std::size_t c = 0; c < g.cols; ++c)
+          if (g.free[r * g.cols + c] != 0) {
+            const film::sim::vec3 p{g.x_of(static_cast<std::int64_t>(c)), 0.0, g.z_of(static_cast<std::int64_t>(r))};
+            df = std::min(df, planar(p, fp));
+            db = std::min(db, planar(p, bp));
+          }
+      CHECK(df > db);
+      // Toggling it on cleans what lies in its own basin (interactions without the visibility test).
+      if (checked_cleaning >= 20) continue;
+      film::sim::simulator_options so;
+      so.require_visibility = false;
+      film::sim::simulator sim(ep.start, so);
+      std::string id;
+      for (const auto& o : ep.start.objects)
+        if (id.empty() && o.pickupable && film::can_hold(basin, o.cls) && o.parent >= 0 &&
+            !ep.start.objects[static_cast<std::size_t>(o.parent)].openable)
+          id = o.id;
+      if (id.empty() || !sim.execute(film::action_kind::pickup_object, id).success) continue;
+      REQUIRE(sim.execute(film::action_kind::put_object, b.id).success);
+      REQUIRE(sim.execute(film::action_kind::toggle_object_on, f.id).success);
+      const auto& cl = sim.state().cleaned;
+      CHECK(std::find(cl.begin(), cl.end(), sim.state().find(id)) != cl.end());
+      ++checked_cleaning;
+    }
+  }
+  UNSCOPED_INFO("sink basins " << basins << " (" << bare_without_faucet << " without a faucet when none is added), faucets added "
+                << added << ", cleaning checked " << checked_cleaning);
+  CHECK(basins > 100);
+  CHECK(bare_without_faucet > 0);  // the case exists: plans name only the faucet they use
+  CHECK(added > 0);
+  CHECK(checked_cleaning > 0);
 }

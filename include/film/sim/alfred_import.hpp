@@ -15,7 +15,9 @@
 ///   `plan.high_pddl` (`coordinateReceptacleObjectId`), with class-typical sizes
 ///   (`detail::episode_class_sizes`). Boxes are shrunk away from free cells so the agent never
 ///   stands inside furniture, on-top receptacles are lowered under the objects that rest on them,
-///   and openable ones open towards the interaction pose of the openable file.
+///   and openable ones open towards the interaction pose of the openable file. Every sink basin
+///   has a faucet: a plan names only the one the expert used, so a basin without a Faucet nearby
+///   gets one behind it (`import_options::add_missing_faucets`).
 /// - **objects**: one per entry of `scene.object_poses`, bottom-centred at the recorded position,
 ///   with class-typical sizes; their objectIds are formatted from the position (AI2-THOR's
 ///   rounding differs from printf's in the last digit for ~0.5% of ids, so an expert id within
@@ -111,6 +113,16 @@ struct import_options {
   /// radius of the agent's capsule with which AI2-THOR computes reachable positions (0.2 m assumed),
   /// the nearest an obstacle can be to a reachable position.
   double blocked_cell_clearance_m = 0.20;
+  /// Give a sink basin that has no Faucet within `faucet_search_m` a faucet behind it (AI2-THOR
+  /// has one per sink; the plan names only the one the expert used). See import_alfred().
+  bool add_missing_faucets = true;
+  /// A basin with a Faucet closer than this (horizontally, recorded positions) has its faucet, metres.
+  double faucet_search_m = 0.6;
+  /// Horizontal distance of an added faucet from its basin's recorded position, metres (ALFRED's
+  /// recorded faucets lie 0.15–0.27 m behind their basin's).
+  double faucet_offset_m = 0.2;
+  /// Height of an added faucet above its basin's recorded position, metres (recorded: 0.11–0.13).
+  double faucet_rise_m = 0.12;
 };
 
 namespace detail {
@@ -637,6 +649,38 @@ inline void add_blocked_cell_fillers(scene& s, std::size_t n_fixed, double heigh
       bool have = false;
       for (const auto& f : fixed) have = have || f.id == sink_id;
       if (!have) fixed.push_back({sink_id, alfred_class("Sink"), fixed[i].pivot, std::nullopt, std::nullopt});
+    }
+  }
+  // Every sink basin has its faucet, as in AI2-THOR. The plan names only the faucet the expert used,
+  // so the other basin of a double sink (a bathroom's second sink, ...) would have none, and an agent
+  // that puts the object there could only toggle the other sink's faucet, which cleans the other
+  // basin. A missing faucet (none within import_options::faucet_search_m of the basin) is placed
+  // behind the basin — away from the nearest reachable cell, the side the agent works from — at
+  // `faucet_offset_m` from the basin's recorded position and `faucet_rise_m` above it.
+  if (opt.add_missing_faucets) {
+    const class_id faucet = alfred_class("Faucet");
+    const std::size_t n = fixed.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (fixed[i].cls != alfred_class("SinkBasin")) continue;
+      const vec3 b = fixed[i].pivot;
+      bool have = false;
+      for (const auto& f : fixed)
+        have = have || (f.cls == faucet && std::hypot(f.pivot.x - b.x, f.pivot.z - b.z) < opt.faucet_search_m);
+      if (have) continue;
+      double best = std::numeric_limits<double>::infinity(), fx = b.x, fz = b.z;
+      for (std::size_t r = 0; r < s.grid.rows; ++r)
+        for (std::size_t c = 0; c < s.grid.cols; ++c) {
+          if (s.grid.free[r * s.grid.cols + c] == 0) continue;
+          const double x = s.grid.x_of(static_cast<std::int64_t>(c)), z = s.grid.z_of(static_cast<std::int64_t>(r));
+          const double d = std::hypot(x - b.x, z - b.z);
+          if (d < best) best = d, fx = x, fz = z;
+        }
+      if (!std::isfinite(best)) continue;  // no free cell at all: nobody could use the faucet anyway
+      const double dx = b.x - fx, dz = b.z - fz;  // from the agent's side towards the back of the basin
+      const bool along_x = std::abs(dx) >= std::abs(dz);
+      const vec3 p{b.x + (along_x ? std::copysign(opt.faucet_offset_m, dx) : 0.0), b.y + opt.faucet_rise_m,
+                   b.z + (along_x ? 0.0 : std::copysign(opt.faucet_offset_m, dz))};
+      fixed.push_back({make_object_id(faucet, p), faucet, p, std::nullopt, std::nullopt});
     }
   }
 
