@@ -1,11 +1,19 @@
-// End-to-end: the composed agent with ground-truth perception and language on procedural episodes.
+// End-to-end: the composed agent with ground-truth perception and language on procedural episodes
+// (and, with FILM_ALFRED_DATA, on imported ALFRED episodes).
 #include <film/agent/agent.hpp>
 #include <film/agent/episode.hpp>
 #include <film/eval/runner.hpp>
 #include <film/perception/ground_truth.hpp>
 #include <film/search/policies.hpp>
+#include <film/sim/alfred_import.hpp>
 #include <film/sim/generator.hpp>
+#include <film/sim/simulator.hpp>
 #include <film/testing/archetypes.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
 
 #include "support/data.hpp"
 #include "support/film_catch.hpp"
@@ -60,4 +68,65 @@ TEST_CASE("agent episodes: results do not depend on the thread count", "[agent][
   const auto b = film::run_episodes(6, episode, two);
   REQUIRE(a.results.size() == 6);
   CHECK(a.results == b.results);
+}
+
+namespace {
+// The object ids of the successful pickups and puts of one episode, in order.
+struct pick_put_log {
+  std::vector<std::string> picked, placed;
+};
+struct logging_env {
+  film::sim::simulator& sim;
+  pick_put_log& log;
+  film::observation reset() { return sim.reset(); }
+  film::step_result step(const film::action& a) {
+    const std::int32_t held = sim.state().agent.held;
+    film::step_result r = sim.step(a);
+    if (r.success && a.kind == film::action_kind::pickup_object)
+      log.picked.push_back(sim.state().objects[static_cast<std::size_t>(sim.state().agent.held)].id);
+    if (r.success && a.kind == film::action_kind::put_object && held >= 0)
+      log.placed.push_back(sim.state().objects[static_cast<std::size_t>(held)].id);
+    return r;
+  }
+};
+}  // namespace
+
+TEST_CASE("agent episodes: pick_two never picks up again the object it placed (exclude_placed_from_view)",
+          "[agent][e2e][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  std::vector<std::filesystem::path> trajs;
+  for (const auto& task : std::filesystem::directory_iterator(*alfred / "json_2.1.0" / "valid_seen"))
+    if (task.path().filename().string().starts_with("pick_two_obj_and_place"))
+      for (const auto& trial : std::filesystem::directory_iterator(task.path())) trajs.push_back(trial.path() / "traj_data.json");
+  std::sort(trajs.begin(), trajs.end());
+  REQUIRE(trajs.size() > 20);
+  const auto base = film::testing::test_seed(11);
+  INFO("base seed " << base);
+  // Episodes whose second successful pickup takes the object of the first put.
+  const auto repicks = [&](bool exclude_from_view, std::string& notes) {
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < trajs.size(); ++k) {
+      const auto ep = film::sim::import_alfred(trajs[k], *alfred / "layouts");
+      auto cfg = film::presets::film_sim();
+      film::presets::enable_film_plus(cfg);
+      cfg.exclude_placed_from_view = exclude_from_view;
+      gt_agent a(film::ground_truth_perception{}, film::ground_truth_perception{}, film::testing::instruction_parser_archetype{},
+                 film::receptacle_prior_search<8>{}, cfg);
+      film::sim::simulator sim(ep.start);
+      pick_put_log log;
+      logging_env env{sim, log};
+      (void)film::run_episode(env, a, ep.start.goal.sentence, film::instruction_of(ep.start.goal), film::derive_seed(base, k));
+      if (log.picked.size() >= 2 && !log.placed.empty() && log.picked[1] == log.placed[0]) {
+        ++n;
+        notes += " " + ep.task;
+      }
+    }
+    return n;
+  };
+  std::string with_notes, without_notes;
+  const std::size_t with = repicks(true, with_notes), without = repicks(false, without_notes);
+  INFO("re-picked with the option: " << with << with_notes << "; without: " << without << without_notes);
+  CHECK(with == 0);
+  CHECK(without > 0);  // the case exists: the placed object is in view right after the put
 }

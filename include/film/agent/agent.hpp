@@ -208,6 +208,7 @@ class agent {
   /// automaton, then perceives the new frame into the map.
   void observe(const step_result& r) {
     const bool changed = frame_changed(r.obs);
+    bool mark_placed = false;
     const outcome_report rep = automaton_.observe({r.success, changed, true});
     agent_log_entry& e = log_.back();
     e.env_success = r.success;
@@ -219,7 +220,7 @@ class agent {
     if (rep.success && last_action_.kind == action_kind::pickup_object) holding_ = true;
     if (rep.success && last_action_.kind == action_kind::put_object) {
       holding_ = false;
-      if (++puts_done_ == 1 && instruction_.type == task_type::pick_two_obj_and_place) mark_placed_object();
+      mark_placed = ++puts_done_ == 1 && instruction_.type == task_type::pick_two_obj_and_place;
       put_mask_.assign(r.obs.height_px * r.obs.width_px, 0);
       (void)put_mask_from_frames(prev_rgb_view(), r.obs.rgb_image(),
                                  make_view(put_mask_.data(), r.obs.height_px, r.obs.width_px), frame_ws_);
@@ -235,6 +236,9 @@ class agent {
       resample_search_goal();
     }
     perceive(r.obs);
+    // After the frame that shows the object on the receptacle is in the map (before it, the map
+    // holds the object where it was picked up, so nothing near the receptacle would be marked).
+    if (mark_placed) mark_placed_object();
   }
 
   // ---- what the agent exposes ----
@@ -343,9 +347,44 @@ class agent {
       ++counts_[k];
     }
     if (counts_.empty()) return;
+    if (cfg_.exclude_placed_from_view && puts_done_ > 0 && cls == instruction_.object_target &&
+        instruction_.type == task_type::pick_two_obj_and_place)
+      drop_placed_instances(want);
     const auto best = static_cast<std::int32_t>(std::max_element(counts_.begin(), counts_.end()) - counts_.begin());
     if (counts_[static_cast<std::size_t>(best)] == 0) return;
     for (std::size_t i = 0; i < n; ++i) out[i] = (labels_[i] == want && instances_[i] == best) ? 1 : 0;
+  }
+
+  /// agent_config::exclude_placed_from_view: zeroes counts_[k] of every instance of label `want`
+  /// most of whose pixels (with depth) project within one cell of the placed object's cells. A
+  /// pixel's map point comes from its planar depth, the camera model, the tracked horizon and pose.
+  void drop_placed_instances(class_id want) {
+    const std::size_t n = labels_.size(), w = frame_w_;
+    placed_hits_.assign(counts_.size(), 0);
+    placed_seen_.assign(counts_.size(), 0);
+    const double h = deg_to_rad(automaton_.state().horizon_deg), ch = std::cos(h), sh = std::sin(h);
+    const double t = deg_to_rad(pose_.theta_deg), ct = std::cos(t), st = std::sin(t);
+    const std::int64_t rows = static_cast<std::int64_t>(map_.rows()), cols = static_cast<std::int64_t>(map_.cols());
+    for (std::size_t i = 0; i < n; ++i) {
+      if (labels_[i] != want || instances_[i] < 0) continue;
+      const double d = depth_buf_[i];
+      if (!(d >= 0.0)) continue;  // NaN: no point
+      const auto k = static_cast<std::size_t>(instances_[i]);
+      const double yc = (static_cast<double>(i / w) - camera_.cy_px) / camera_.fy_px;
+      const double xc = (static_cast<double>(i % w) - camera_.cx_px) / camera_.fx_px;
+      const double ahead = d * (ch - yc * sh), right = d * xc;
+      const cell c = cfg_.grid.to_cell(pose_.x_m + ahead * ct + right * st, pose_.y_m + ahead * st - right * ct);
+      ++placed_seen_[k];
+      bool hit = false;
+      for (std::int64_t dr = -1; dr <= 1 && !hit; ++dr)
+        for (std::int64_t dc = -1; dc <= 1 && !hit; ++dc) {
+          const std::int64_t r = c.row + dr, cc = c.col + dc;
+          hit = r >= 0 && cc >= 0 && r < rows && cc < cols && placed_[static_cast<std::size_t>(r * cols + cc)] != 0;
+        }
+      placed_hits_[k] += hit ? 1 : 0;
+    }
+    for (std::size_t k = 0; k < counts_.size(); ++k)
+      if (placed_seen_[k] > 0 && 2 * placed_hits_[k] > placed_seen_[k]) counts_[k] = 0;
   }
 
   [[nodiscard]] decision_facts facts_for(class_id cls) {
@@ -551,6 +590,7 @@ class agent {
   std::vector<class_id> alias_;
   std::vector<std::int32_t> label_lut_;
   std::vector<std::uint8_t> deleted_, placed_, goal_, bin_, dil_;
+  std::vector<std::size_t> placed_hits_, placed_seen_;  // drop_placed_instances() scratch, per instance
   std::size_t puts_done_ = 0;
   std::vector<std::int32_t> lab_;
   std::vector<component> components_;

@@ -34,6 +34,12 @@ struct agent_config {
   /// learned path filters detections inside the receptacle's box (§1.10). 0 = off; else the radius
   /// (cells) around the receptacle region within which object cells are excluded.
   std::size_t exclude_placed_radius_cells = 10;
+  /// Not in FILM (false = FILM). pick_two_obj_and_place, after the first put: the interaction
+  /// target in the frame is never an instance of the object whose pixels mostly project (by the
+  /// agent's own depth, camera and pose) onto those excluded cells. Without it the agent standing
+  /// at the receptacle sees the object it just placed and picks it up again (the exclusion above
+  /// only changes the map goal).
+  bool exclude_placed_from_view = false;
   /// Not in FILM (false = FILM, §5.2: the target is visible when the minimum planar depth over its
   /// mask is ≤ the visibility distance). true: that minimum is taken over the distances ALFRED's
   /// visibility test measures (min_capsule_distance(): from the agent's vertical axis, computed from
@@ -90,13 +96,14 @@ namespace presets {
 
 /// Turns on film's options that are not FILM's rules (`film_eval --planner film+`; all off in
 /// film_alfred()): the planner's `stg_window_fallback` and `turn_on_blocked_diagonal`
-/// (docs/planning.md), the automaton's `waive_centring_after_failed_side_steps` = 2 (docs/subtask.md)
-/// and `visibility_capsule_distance` (docs/agent.md).
+/// (docs/planning.md), the automaton's `waive_centring_after_failed_side_steps` = 2 (docs/subtask.md),
+/// `visibility_capsule_distance` and `exclude_placed_from_view` (docs/agent.md).
 inline void enable_film_plus(agent_config& c) {
   c.planning.stg_window_fallback = true;
   c.planning.turn_on_blocked_diagonal = true;
   c.automaton.waive_centring_after_failed_side_steps = 2;
   c.visibility_capsule_distance = true;
+  c.exclude_placed_from_view = true;
 }
 
 }  // namespace presets
