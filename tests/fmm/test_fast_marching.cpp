@@ -509,3 +509,34 @@ TEST_CASE("fast_marching: bad input throws specific errors", "[fmm][errors]") {
   REQUIRE(ws.value(1, 1) == 0.0);
   REQUIRE(ws.value(1, 2) == 1.0);
 }
+
+TEST_CASE("fast_marching: the blockwise field copy and blocked count equal the per-cell rule", "[fmm]") {
+  // detail::copy_frozen (plain copy / fill / select per 32-cell block) and detail::count_blocked
+  // (byte-sized partial sums) against the one-cell-at-a-time definition, on rows made of runs of
+  // random states and lengths (uniform blocks, mixed blocks, row tails), lengths across the
+  // 32-cell block and the 255-cell partial sum.
+  const auto seed = film::testing::test_seed(977);
+  INFO("seed " << seed);
+  std::mt19937 g(static_cast<std::mt19937::result_type>(seed));
+  std::uniform_int_distribution<int> state(0, 3), run(1, 80);
+  std::uniform_real_distribution<double> value(-50.0, 50.0);
+  for (std::size_t n : {1u, 7u, 8u, 31u, 32u, 33u, 64u, 100u, 241u, 255u, 256u, 600u}) {
+    for (int trial = 0; trial < 20; ++trial) {
+      std::vector<std::uint8_t> s(n);
+      for (std::size_t c = 0; c < n;) {
+        const auto st = static_cast<std::uint8_t>(state(g));
+        for (int k = run(g); k > 0 && c < n; --k) s[c++] = st;
+      }
+      std::vector<double> d(n), out(n, std::numeric_limits<double>::quiet_NaN());
+      for (double& v : d) v = value(g);
+      film::detail::copy_frozen(s.data(), d.data(), out.data(), n);
+      std::size_t blocked = 0;
+      for (std::size_t c = 0; c < n; ++c) {
+        INFO("n " << n << " cell " << c << " state " << int(s[c]));
+        REQUIRE(out[c] == (s[c] == film::detail::fmm_frozen ? d[c] : inf));
+        blocked += s[c] == film::detail::fmm_mask;
+      }
+      REQUIRE(film::detail::count_blocked(s.data(), n) == blocked);
+    }
+  }
+}

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <span>
 
@@ -261,6 +262,54 @@ struct fmm_marcher {
   }
 };
 
+/// Number of `fmm_mask` cells among `s[0, n)`, with byte-sized partial sums (gcc vectorises them).
+inline std::size_t count_blocked(const std::uint8_t* FILM_RESTRICT s, std::size_t n) noexcept {
+  std::size_t count = 0;
+  for (std::size_t c0 = 0; c0 < n; c0 += 255) {
+    const std::size_t e = n - c0 < 255 ? n : c0 + 255;
+    std::uint8_t part = 0;
+    for (std::size_t c = c0; c < e; ++c) part = static_cast<std::uint8_t>(part + (s[c] == fmm_mask));
+    count += part;
+  }
+  return count;
+}
+
+/// out[c] = frozen ? dist[c] : +inf for one contiguous row of n cells, 32 cells at a time: a block
+/// of frozen cells only is a plain copy, one without frozen cells a fill (the common cases on
+/// rooms: large reached, blocked or unreached areas), a mixed block a branch-free select on the
+/// bits (vectorised by gcc; a fixed trip count, so no loop prologue).
+inline void copy_frozen(const std::uint8_t* FILM_RESTRICT s, const double* FILM_RESTRICT d, double* FILM_RESTRICT out,
+                        std::size_t n) noexcept {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  constexpr std::uint64_t inf_bits = std::bit_cast<std::uint64_t>(inf);
+  constexpr std::uint64_t ones = 0x0101010101010101ull;
+  constexpr std::size_t block = 32;
+  const auto select = [&](std::size_t c) {
+    const std::uint64_t keep = std::uint64_t{0} - static_cast<std::uint64_t>(s[c] == fmm_frozen);
+    out[c] = std::bit_cast<double>((std::bit_cast<std::uint64_t>(d[c]) & keep) | (inf_bits & ~keep));
+  };
+  std::size_t c = 0;
+  for (; c + block <= n; c += block) {
+    // Per word of eight states: z has a zero byte per frozen cell (exact zero-byte test).
+    bool all = true, none = true;
+    for (std::size_t w = 0; w < block; w += 8) {
+      std::uint64_t x = 0;
+      std::memcpy(&x, s + c + w, 8);
+      const std::uint64_t z = x ^ (ones * fmm_frozen);
+      all = all && z == 0;
+      none = none && ((z - ones) & ~z & (ones << 7)) == 0;
+    }
+    if (all) {
+      std::memcpy(out + c, d + c, block * sizeof(double));
+    } else if (none) {
+      for (std::size_t k = 0; k < block; ++k) out[c + k] = inf;
+    } else {
+      for (std::size_t k = 0; k < block; ++k) select(c + k);
+    }
+  }
+  for (; c < n; ++c) select(c);
+}
+
 template <class View>
 inline void require_shape(const View& v, const char* name, std::size_t rows, std::size_t cols) {
   require(v.shape[0] == rows && v.shape[1] == cols, "film::fast_marching(): ", name, " has shape ", v.shape[0], " x ",
@@ -314,19 +363,28 @@ struct fmm_core {
       const bool second = v1 < inf && v2 <= v1;
       return axis_term{v1, second ? (4.0 * v1 - v2) * (1.0 / 3.0) : v1, v1 < inf ? (second ? 9.0 / 4.0 : 1.0) : 0.0};
     };
+    // The same for a frozen v1 (< inf).
+    const auto term_known = [](double v1, double v2) noexcept {
+      const bool second = v2 <= v1;
+      return axis_term{v1, second ? (4.0 * v1 - v2) * (1.0 / 3.0) : v1, second ? 9.0 / 4.0 : 1.0};
+    };
     const auto axis = [&](std::ptrdiff_t n, std::ptrdiff_t ax) noexcept {
       const double a = fv(n - ax), b = fv(n + ax);
       return a <= b ? term(a, fv(n - 2 * ax)) : term(b, fv(n + 2 * ax));
     };
     // Order 2 from both axes: the quadratic solved relative to the smaller t (no cancellation at
     // large distances); one axis: t + h / sqrt(w); no real root: first order, as in `update()`.
-    const auto combine = [h, &solve1](axis_term x, axis_term y) noexcept {
+    // `known`: x.w > 0 (x is the axis of a frozen neighbour), one test less.
+    const auto combine = [h, &solve1]<bool known = false>(axis_term x, axis_term y) noexcept {
       const double lo = x.t < y.t ? x.t : y.t;
-      if (x.w == 0.0 || y.w == 0.0) return lo + (x.w + y.w == 1.0 ? h : h * (2.0 / 3.0));
-      const double ex = x.t - lo, ey = y.t - lo;
+      if (known ? y.w == 0.0 : x.w == 0.0 || y.w == 0.0)
+        return lo + ((known ? x.w : x.w + y.w) == 1.0 ? h : h * (2.0 / 3.0));
+      // Relative to lo one axis has e = 0, so only the other one's weight wh and e remain.
+      const double e = std::fabs(x.t - y.t);
+      const double wh = x.t < y.t ? y.w : x.w;
       const double wa = x.w + y.w;
-      const double wb = x.w * ex + y.w * ey;
-      const double wc = x.w * ex * ex + y.w * ey * ey;
+      const double wb = wh * e;
+      const double wc = wh * e * e;
       const double det = wb * wb - wa * (wc - h * h);
       if (det > 0.0) return lo + (wb + std::sqrt(det)) / wa;
       return solve1(x.v1, y.v1);
@@ -340,12 +398,14 @@ struct fmm_core {
     };
     // The same when the neighbour p = n - off just froze at vp and is n's smaller neighbour on that
     // axis (the caller checked the cell beyond n): that axis needs no search.
-    const auto value_from = [&](std::ptrdiff_t n, std::ptrdiff_t off, double vp) noexcept {
-      const std::ptrdiff_t other = off == stride || off == -stride ? 1 : stride;
-      if constexpr (Order == 1)
+    // `other` is the offset along the other axis.
+    const auto value_from = [&](std::ptrdiff_t n, std::ptrdiff_t off, std::ptrdiff_t other, double vp) noexcept {
+      if constexpr (Order == 1) {
+        (void)off;
         return solve1(vp, std::min(fv(n - other), fv(n + other)));
-      else
-        return combine(term(vp, fv(n - 2 * off)), axis(n, other));
+      } else {
+        return combine.template operator()<true>(term_known(vp, fv(n - 2 * off)), axis(n, other));
+      }
     };
     // The value of a far cell n reached from p = n - off at vp: every freeze turns all its far
     // neighbours narrow, so p is n's only frozen neighbour.
@@ -406,14 +466,16 @@ struct fmm_core {
           // p changes n's stencil only if it is now n's smaller neighbour on this axis.
           const std::ptrdiff_t o = n + off;
           if (st[o] == fmm_frozen && d[o] <= vg) continue;
-          lower(n, value_from(n, off, vg), r + drs[dir], c + dcs[dir]);
+          lower(n, value_from(n, off, dir < 2 ? 1 : stride, vg), r + drs[dir], c + dcs[dir]);
         } else if (Order == 2 && sn == fmm_frozen) {
           // p is now the second upwind neighbour of the narrow cell two steps away, through n:
-          // it matters only if n is that cell's upwind neighbour and p is not above n.
+          // it matters only if p is not above n (rare: p froze after n, out of order inside
+          // one bucket) and n is that cell's upwind neighbour.
+          const double dnf = d[n];
           const std::ptrdiff_t n2 = n + off;
-          if (st[n2] != fmm_narrow || vg > d[n]) continue;
+          if (vg > dnf || st[n2] != fmm_narrow) continue;
           const std::ptrdiff_t o = n2 + off;
-          if (st[o] == fmm_frozen && d[o] < d[n]) continue;
+          if (st[o] == fmm_frozen && d[o] < dnf) continue;
           lower(n2, value_at(n2), r + 2 * drs[dir], c + 2 * dcs[dir]);
         }
       }
@@ -644,9 +706,7 @@ static fmm_result solve(const fmm_problem& problem, const fmm_options& options, 
         }
       }
     }
-    std::uint32_t row_blocked = 0;
-    for (std::size_t c = 0; c < cols; ++c) row_blocked += srow[c] == detail::fmm_mask;
-    blocked += row_blocked;
+    blocked += detail::count_blocked(srow, cols);
     if (problem.phi.data != nullptr)
       for (std::size_t c = 0; c < cols; ++c)
         if (std::isnan(problem.phi(r, c)))
@@ -670,12 +730,8 @@ static fmm_result solve(const fmm_problem& problem, const fmm_options& options, 
       const double* FILM_RESTRICT drow = ws.dist_.data() + p0;
       double* FILM_RESTRICT o = out.data + static_cast<std::ptrdiff_t>(r) * out.strides[0];
       const std::ptrdiff_t os = out.strides[1];
-      if (os == 1) {  // contiguous rows: a branch-free select on the bits (gcc vectorises it)
-        constexpr std::uint64_t inf_bits = std::bit_cast<std::uint64_t>(inf);
-        for (std::size_t c = 0; c < cols; ++c) {
-          const std::uint64_t keep = std::uint64_t{0} - static_cast<std::uint64_t>(srow[c] == detail::fmm_frozen);
-          o[c] = std::bit_cast<double>((std::bit_cast<std::uint64_t>(drow[c]) & keep) | (inf_bits & ~keep));
-        }
+      if (os == 1) {
+        detail::copy_frozen(srow, drow, o, cols);
       } else {
         for (std::size_t c = 0; c < cols; ++c)
           o[static_cast<std::ptrdiff_t>(c) * os] = srow[c] == detail::fmm_frozen ? drow[c] : inf;
