@@ -200,8 +200,12 @@ class basic_untidy_queue {
     std::uint32_t free;
     std::uint32_t used;
     std::uint32_t capacity;
+    double limit;  // static_cast<double>(last_bucket()), updated when `current` moves
 
     static constexpr std::int64_t mask = ring_size - 1;
+
+    /// The highest bucket a key can go to (one slot stays free behind `current`).
+    [[nodiscard]] std::int64_t last_bucket() const noexcept { return current + mask - 1; }
 
     [[nodiscard]] bool empty() const noexcept { return size == 0; }
     /// Queues `cell` (not queued) with `key`.
@@ -219,7 +223,10 @@ class basic_untidy_queue {
     std::uint32_t pop(double& key) noexcept {
       for (;;) {
         auto s = static_cast<std::size_t>(current & mask);
-        while (head[s] == nil) s = static_cast<std::size_t>(++current & mask);
+        while (head[s] == nil) {
+          s = static_cast<std::size_t>(++current & mask);
+          limit = static_cast<double>(last_bucket());
+        }
         const std::uint32_t e = head[s];
         const entry en = pool[e];
         head[s] = en.next;
@@ -235,8 +242,7 @@ class basic_untidy_queue {
     }
     [[nodiscard]] std::int64_t bucket_of(double key) const noexcept {
       const double q = key * inv_width;
-      const std::int64_t last = current + mask - 1;  // keep one slot free behind current
-      if (!(q < static_cast<double>(last))) return last;
+      if (!(q < limit)) return last_bucket();
       const auto b = static_cast<std::int64_t>(q);  // q >= 0: truncation = floor
       return b < current ? current : b;
     }
@@ -277,7 +283,9 @@ class basic_untidy_queue {
   };
   /// The queue's state for a marching loop; valid until the next `reset` or member call.
   [[nodiscard]] ring cursor() noexcept {
-    return {head_.data(), pool_.data(), slot_.data(), current_, size_, inv_width_, width_, free_, used_, capacity_};
+    ring r{head_.data(), pool_.data(), slot_.data(), current_, size_, inv_width_, width_, free_, used_, capacity_, 0.0};
+    r.limit = static_cast<double>(r.last_bucket());
+    return r;
   }
   /// Takes back the state of a cursor obtained from `cursor()`.
   void commit(const ring& r) noexcept {
