@@ -445,7 +445,8 @@ struct fmm_core {
       st[p] = fmm_frozen;
       ++frozen;
       if (vg > max_value) max_value = vg;
-      if (qm[p] != 0 && --queries_left == 0) return fmm_status::queries_frozen;
+      // queries_left is 0 only without queries (it returns when it reaches 0): no query-mark load then.
+      if (queries_left != 0 && qm[p] != 0 && --queries_left == 0) return fmm_status::queries_frozen;
       std::int64_t r = 0, c = 0;
       if constexpr (heuristic) {
         r = static_cast<std::int64_t>(p / ws.stride_) - static_cast<std::int64_t>(fmm_border);
