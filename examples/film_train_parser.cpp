@@ -7,7 +7,7 @@
 // Training is deterministic for a given --seed.
 //
 // With --alfred DIR, a step model is trained on the step-by-step instructions (high_descs) of
-// DIR/json_2.1.0/train/**/traj_data.json and stored in the same file (format 4), for
+// DIR/json_2.1.0/train/**/traj_data.json and stored in the same file (format 4; 5 with goal-step weights), for
 // statistical_parser::parse(goal, steps):
 //
 //   film_train_parser --train ../shared/data/alfred/train_annotations.jsonl --alfred ../shared/data/alfred
@@ -15,7 +15,8 @@
 //
 // --folds K runs a K-fold cross-validation over the trajectories with steps (each fold's trajectories
 // removed from both training sets), prints the accuracy on their annotations goal only and with
-// steps, selects the step weights (coordinate ascent on all-fields-correct) and uses them.
+// steps, selects the combination weights (coordinate ascent on all-fields-correct over the step
+// model's weights and those of the goal model applied to the last step and to all steps) and uses them.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -70,6 +71,7 @@ int main(int argc, char** argv) {
   std::string train_path, output, eval_path, alfred, cv_errors;
   film::parser_training_options opt, step_opt;
   std::vector<double> step_weights{0.5, 0.5, 0.5, 0.5, 0.5, 0.5};
+  std::vector<double> goal_step_weights(2 * film::parser_field_count, 0.0);
   int folds = 0;
   app.add_option("--train", train_path, "train_annotations.jsonl or a folder of traj_data.json files")->required();
   app.add_option("--output,-o", output, "model file to write")->required();
@@ -84,10 +86,16 @@ int main(int argc, char** argv) {
   app.add_option("--tuple-smoothing", opt.tuple_prior_smoothing, "pseudo-count per valid tuple")->capture_default_str();
   app.add_flag("--tuple-pmi", opt.tuple_prior_pmi, "use the tuple's PMI instead of its log probability");
   app.add_option("--joint-weight", opt.joint_weight, "weight of the joint (whole-tuple) log-loss")->capture_default_str();
+  app.add_option("--step-prune", step_opt.prune_threshold, "step model: drop |weight| below this")->capture_default_str();
   app.add_option("--alfred", alfred, "ALFRED folder: train a step model on json_2.1.0/train/**/traj_data.json high_descs");
   app.add_option("--step-weights", step_weights,
                  "6 weights (type object parent mrecep toggle sliced) of the step model's log-probabilities")
       ->expected(6)
+      ->capture_default_str();
+  app.add_option("--goal-step-weights", goal_step_weights,
+                 "12 weights (last step, then all steps; type object parent mrecep toggle sliced each) of the goal "
+                 "model's own log-probabilities of the step texts")
+      ->expected(12)
       ->capture_default_str();
   app.add_option("--step-epochs", step_opt.epochs, "step model: passes over the data")->capture_default_str();
   app.add_option("--step-min-count", step_opt.min_feature_count, "step model: minimum sentences per feature")->capture_default_str();
@@ -106,8 +114,25 @@ int main(int argc, char** argv) {
       step_data = film::read_alfred_goals(std::filesystem::path(alfred) / "json_2.1.0" / "train");
       std::printf("read %zu annotations with steps from %s/json_2.1.0/train\n", step_data.size(), alfred.c_str());
     }
-    std::array<double, film::parser_field_count> weights{};
+    // weights[0..5]: the step model's; [6..11]: the goal model on the last step; [12..17]: on all steps.
+    constexpr std::size_t nf = film::parser_field_count;
+    std::array<double, 3 * nf> weights{};
     std::copy(step_weights.begin(), step_weights.end(), weights.begin());
+    std::copy(goal_step_weights.begin(), goal_step_weights.end(), weights.begin() + nf);
+    const auto apply = [&](film::statistical_parser& m, const std::array<double, 3 * nf>& w) {
+      std::array<double, nf> part{};
+      std::copy_n(w.begin(), nf, part.begin());
+      m.set_step_weights(part);
+      std::copy_n(w.begin() + nf, nf, part.begin());
+      m.set_goal_step_weights(film::goal_step_source::last_step, part);
+      std::copy_n(w.begin() + 2 * nf, nf, part.begin());
+      m.set_goal_step_weights(film::goal_step_source::all_steps, part);
+    };
+    const auto first = [&](const std::array<double, 3 * nf>& w) {
+      std::array<double, nf> part{};
+      std::copy_n(w.begin(), nf, part.begin());
+      return part;
+    };
     if (folds > 0) {
       if (step_data.empty()) throw std::invalid_argument("--folds needs --alfred (the trajectories with steps)");
       // Folds of the trajectories with steps: a fixed shuffle (from the seed), task i in fold i mod K.
@@ -131,16 +156,69 @@ int main(int argc, char** argv) {
           if (fold(g) != k) goal_train.push_back(g);
         for (const auto& g : step_data) (fold(g) == k ? held[static_cast<std::size_t>(k)] : step_train).push_back(g);
         auto m = film::train_parser(goal_train, opt);
-        m.set_step_model(film::train_step_parser(step_train, step_opt), weights);
+        m.set_step_model(film::train_step_parser(step_train, step_opt), first(weights));
+        apply(m, weights);
         models.push_back(std::move(m));
         std::printf("fold %d: %zu goal sentences, %zu with steps for training, %zu held out\n", k, goal_train.size(),
                     step_train.size(), held[static_cast<std::size_t>(k)].size());
       }
-      const auto cv = [&](const std::array<double, film::parser_field_count>& w, bool with_steps) {
+      const auto cv = [&](const std::array<double, 3 * nf>& w, bool with_steps) {
         film::parser_evaluation ev;
         for (std::size_t k = 0; k < models.size(); ++k) {
-          models[k].set_step_weights(w);
+          apply(models[k], w);
           add(ev, with_steps ? film::evaluate_parser_with_steps(models[k], held[k]) : film::evaluate_parser(models[k], held[k]));
+        }
+        return ev;
+      };
+      // Cached per held-out annotation: the goal model's score blocks and each source's unit-weight
+      // contribution (step model; goal model on the last step; on all steps), so that a weight vector
+      // is scored by re-decoding only (the selection below).
+      struct cached {
+        std::vector<float> goal;
+        std::array<std::vector<float>, 3> source;
+        const film::labelled_goal* gold = nullptr;
+        std::size_t model = 0;
+      };
+      std::vector<cached> cache;
+      {
+        film::parser_workspace ws;
+        for (std::size_t k = 0; k < models.size(); ++k) {
+          auto& m = models[k];
+          for (const auto& g : held[k]) {
+            cached c;
+            c.gold = &g;
+            c.model = k;
+            m.field_log_probabilities(g.text, ws);
+            c.goal = ws.scores;
+            for (std::size_t src = 0; src < 3; ++src) {
+              std::array<double, 3 * nf> unit{};
+              std::fill_n(unit.begin() + static_cast<std::ptrdiff_t>(src * nf), nf, 1.0);
+              apply(m, unit);
+              m.field_log_probabilities(g.text, g.steps, ws);
+              c.source[src] = ws.scores;
+              for (std::size_t i = 0; i < c.goal.size(); ++i) c.source[src][i] -= c.goal[i];
+            }
+            cache.push_back(std::move(c));
+          }
+        }
+      }
+      const auto cv_fast = [&](const std::array<double, 3 * nf>& w) {
+        film::parser_evaluation ev;
+        std::vector<float> sc;
+        for (const auto& c : cache) {
+          const auto& m = models[c.model];
+          sc = c.goal;
+          const std::size_t g = m.class_count();
+          for (std::size_t src = 0; src < 3; ++src)
+            for (std::size_t t = 0; t < film::task_type_count; ++t) {
+              std::size_t k = t * g;
+              for (std::size_t f = 0; f < nf; ++f) {
+                const auto wf = static_cast<float>(w[src * nf + f]);
+                const std::size_t n = m.labels(static_cast<film::parser_field>(f)).size();
+                for (std::size_t i = 0; i < n; ++i, ++k) sc[k] += wf * c.source[src][k];
+              }
+            }
+          film::detail::tally(ev, m.decode_scores(sc), *c.gold);
         }
         return ev;
       };
@@ -149,13 +227,13 @@ int main(int argc, char** argv) {
       // Coordinate ascent: all five fields right first, then with toggle.
       const auto objective = [](const film::parser_evaluation& ev) { return 4 * ev.all_five_correct + ev.all_six_correct; };
       auto best = weights;
-      std::size_t best_score = objective(cv(best, true));
+      std::size_t best_score = objective(cv_fast(best));
       for (int round = 0; round < 2; ++round)
-        for (std::size_t f = 0; f < film::parser_field_count; ++f)
+        for (std::size_t f = 0; f < weights.size(); ++f)
           for (const double v : {0.0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0}) {
             auto w = best;
             w[f] = v;
-            const std::size_t score = objective(cv(w, true));
+            const std::size_t score = objective(cv_fast(w));
             if (score > best_score) {
               best_score = score;
               best = w;
@@ -189,7 +267,8 @@ int main(int argc, char** argv) {
       auto steps = film::train_step_parser(step_data, step_opt);
       std::printf("step model trained in %.2f s: %zu features\n",
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), steps.feature_count());
-      parser.set_step_model(std::move(steps), weights);
+      parser.set_step_model(std::move(steps), first(weights));
+      apply(parser, weights);
     }
     parser.save(output);
     std::printf("wrote %s\n", output.c_str());

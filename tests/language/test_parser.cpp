@@ -128,6 +128,19 @@ std::size_t fitted(const film::statistical_parser& p, const std::vector<film::la
   return right;
 }
 
+// Number of goals of `data` whose goal + steps parse is valid and exactly their gold instruction.
+std::size_t fitted_with_steps(const film::statistical_parser& p, std::span<const film::labelled_goal> data) {
+  film::parser_workspace ws;
+  std::size_t right = 0;
+  for (const auto& g : data) {
+    auto r = p.parse(g.text, g.steps, ws);
+    CHECK(film::is_valid(r));
+    r.confidence = 1.0;
+    right += r == g.gold ? 1 : 0;
+  }
+  return right;
+}
+
 }  // namespace
 
 TEST_CASE("parser: FILM's instruction key lower-cases and strips ASCII punctuation", "[language][parser]") {
@@ -315,7 +328,7 @@ TEST_CASE("parser: empty steps give exactly the goal-only parse", "[language][pa
   // The shipped model's goal part alone (format 3): a parser without a step model ignores the steps.
   std::string text = p.serialize();
   text = text.substr(0, text.find("\nsteps ") + 1);
-  REQUIRE(text.rfind("film_statistical_parser 4\n", 0) == 0);
+  REQUIRE(text.rfind("film_statistical_parser 5\n", 0) == 0);
   text[24] = '3';
   const auto goal_only = film::statistical_parser::deserialize(text, "goal part");
   REQUIRE_FALSE(goal_only.has_step_model());
@@ -346,15 +359,7 @@ TEST_CASE("parser: the step model reads what the goal does not say, and round-tr
   CHECK(goal_only <= data.size() / 3 + 1);
   p.set_step_model(film::train_step_parser(data, opt), {0.5, 1.0, 1.0, 1.0, 1.0, 1.0});
   REQUIRE(p.has_step_model());
-  film::parser_workspace ws;
-  std::size_t right = 0;
-  for (const auto& g : data) {
-    auto r = p.parse(g.text, g.steps, ws);
-    CHECK(film::is_valid(r));
-    r.confidence = 1.0;
-    right += r == g.gold ? 1 : 0;
-  }
-  CHECK(right == data.size());
+  CHECK(fitted_with_steps(p, data) == data.size());
   // Format 4: the goal model, the step weights and the step model.
   const std::string text = p.serialize();
   CHECK(text.rfind("film_statistical_parser 4\n", 0) == 0);
@@ -362,13 +367,72 @@ TEST_CASE("parser: the step model reads what the goal does not say, and round-tr
   REQUIRE(q.has_step_model());
   CHECK(q.serialize() == text);
   CHECK(q.step_weights() == p.step_weights());
-  film::parser_workspace w2;
+  film::parser_workspace ws, w2;
   for (const auto& g : data) {
     const auto a = p.parse(g.text, g.steps, ws), b = q.parse(g.text, g.steps, w2);
     CHECK(a == b);
     CHECK(a.confidence == b.confidence);
   }
   CHECK(film::train_step_parser(data, opt).serialize() == film::train_step_parser(data, opt).serialize());
+}
+
+TEST_CASE("parser: the goal model reads the last step as a goal, and round-trips", "[language][parser][steps]") {
+  // The goals with steps name no receptacle; goals without steps ("put the apple in the fridge")
+  // teach the goal model the receptacle words, which the last step uses.
+  auto data = goals_with_steps();
+  const std::size_t n_with_steps = data.size();
+  for (std::size_t i = 0; i < n_with_steps; ++i) {
+    film::labelled_goal x{data[i].steps.back(), data[i].gold, "synthetic"};
+    data.push_back(std::move(x));
+  }
+  const auto opt = small_options(5);
+  auto p = film::train_parser(data, opt);
+  const std::span<const film::labelled_goal> with_steps(data.data(), n_with_steps);
+  // A step model that contributes nothing (weights 0): the goal model alone must read the steps.
+  p.set_step_model(film::train_step_parser(with_steps, opt), {0, 0, 0, 0, 0, 0});
+  const auto right = [&](const film::statistical_parser& m) { return fitted_with_steps(m, with_steps); };
+  CHECK(right(p) <= n_with_steps / 3 + 1);
+  CHECK(p.goal_step_weights()[0] == std::array<float, film::parser_field_count>{});
+  CHECK(p.serialize().rfind("film_statistical_parser 4\n", 0) == 0);  // no goal-step weights: format 4
+  p.set_goal_step_weights(film::goal_step_source::last_step, {0, 1, 1, 1, 1, 1});
+  CHECK(right(p) == n_with_steps);
+  // All steps joined: the scores are the goal's plus w_f × the goal model's scores of the joined text.
+  auto q = p;
+  q.set_goal_step_weights(film::goal_step_source::last_step, {0, 0, 0, 0, 0, 0});
+  q.set_goal_step_weights(film::goal_step_source::all_steps, {0.5, 1, 2, 0, 0, 0});
+  {
+    const auto& g = with_steps[0];
+    film::parser_workspace w1, w2, w3;
+    q.field_log_probabilities(g.text, g.steps, w1);
+    q.field_log_probabilities(g.text, w2);
+    std::string joined;
+    for (const auto& st : g.steps) joined += st + " ";
+    q.field_log_probabilities(joined, w3);
+    REQUIRE(w1.scores.size() == w2.scores.size());
+    const std::size_t n_type = q.labels(film::parser_field::type).size(), n_obj = q.labels(film::parser_field::object).size(),
+                      n_par = q.labels(film::parser_field::parent).size();
+    const std::array<float, 3> w{0.5f, 1.0f, 2.0f};
+    for (std::size_t i = 0; i < w1.scores.size(); ++i) {
+      const std::size_t k = i % q.class_count();
+      const float wk = k < n_type ? w[0] : k < n_type + n_obj ? w[1] : k < n_type + n_obj + n_par ? w[2] : 0.0f;
+      CHECK(w1.scores[i] == Approx(w2.scores[i] + wk * w3.scores[i]).margin(1e-4));
+    }
+  }
+  // Format 5: format 4 and the goal-step weights.
+  const std::string text = p.serialize();
+  CHECK(text.rfind("film_statistical_parser 5\n", 0) == 0);
+  const auto r = film::statistical_parser::deserialize(text, "memory");
+  CHECK(r.serialize() == text);
+  CHECK(r.goal_step_weights() == p.goal_step_weights());
+  CHECK(right(r) == n_with_steps);
+  using Catch::Matchers::Contains;
+  CHECK_THROWS_WITH(p.set_goal_step_weights(film::goal_step_source::all_steps, {0, 0, -2, 0, 0, 0}),
+                    Contains("parent") && Contains("-2"));
+  std::string bad = text;
+  bad.replace(bad.find("\ngoal_steps ") + 1, 11, "goal_steps x");
+  CHECK_THROWS_WITH(film::statistical_parser::deserialize(bad, "m.txt"), Contains("m.txt line") && Contains("step weight"));
+  CHECK_THROWS_WITH(film::statistical_parser::deserialize(text.substr(0, text.find("\ngoal_steps ") + 1), "m.txt"),
+                    Contains("end of file"));
 }
 
 TEST_CASE("parser: bad step models, weights and files are rejected", "[language][parser][steps]") {
@@ -443,7 +507,7 @@ TEST_CASE("parser: accuracy with the step instructions on ALFRED valid_seen", "[
   const auto& p = shipped();
   REQUIRE(p.has_step_model());
   const auto ev = film::evaluate_parser_with_steps(p, goals);
-  // Measured with the shipped model: type 96.34, object 92.07, parent 93.54, mrecep 96.59, sliced 98.54,
-  // all fields 82.68 (docs/language.md). Thresholds about 2 points under.
-  check_accuracy("valid_seen goal + steps", ev, {0.94, 0.90, 0.915, 0.945, 0.965, 0.805});
+  // Measured with the shipped model: type 98.05, object 93.17, parent 93.66, mrecep 97.07, sliced 98.78,
+  // all fields 84.27 (docs/language.md). Thresholds about 2 points under.
+  check_accuracy("valid_seen goal + steps", ev, {0.96, 0.91, 0.915, 0.95, 0.965, 0.82});
 }

@@ -13,7 +13,8 @@
 ///
 /// With the annotator's step-by-step instructions (FILM's "appended" setting), parse(goal, steps, ws)
 /// adds the weighted per-field log-probabilities of a step model (a second statistical_parser
-/// trained on the joined steps, train_step_parser()) before the same joint decoding.
+/// trained on the joined steps, train_step_parser()) and of the goal model itself applied to the
+/// last step and to all steps joined (set_goal_step_weights()) before the same joint decoding.
 #pragma once
 
 #include <algorithm>
@@ -107,7 +108,18 @@ struct parser_workspace {
   std::vector<detail::candidate> candidates;  ///< classes mentioned in the sentence
   std::string step_text;                  ///< the step instructions joined by spaces
   std::vector<float> step_scores;         ///< the step model's score blocks (its own label order)
+  std::string goal_step_text;             ///< a step text scored by the goal model
+  std::vector<float> goal_step_scores;    ///< the goal model's score blocks of `goal_step_text`
 };
+
+/// Step texts the goal model itself scores in parse(goal, steps) (statistical_parser::set_goal_step_weights()).
+enum class goal_step_source : std::uint8_t {
+  last_step,  ///< the last step instruction alone (usually the final placement: "put the mug on the desk")
+  all_steps,  ///< the step instructions joined by spaces
+};
+
+/// Number of goal_step_source values (2).
+inline constexpr std::size_t goal_step_source_count = 2;
 
 namespace detail {
 /// Model weights are stored as integer multiples of 0.01.
@@ -119,16 +131,20 @@ namespace detail {
 // Prefixes of the words of the last and the second-to-last step in the step model's input.
 inline constexpr std::array<std::string_view, 2> step_role_prefixes{"zl", "zp"};
 
-// The step model's input: the step instructions joined by spaces, then the words of the last and
-// of the second-to-last step again (FILM's normalisation applied), each prefixed with its role
-// (step_role_prefixes) unless it is a context marker ("put the mug in the sink" → "zlput zlthe
-// zlmug in zlsink"): the receptacle of the final placement is usually named there.
+// The step model's input: the step instructions joined by spaces, the number of steps as one word
+// ("zn4", at most "zn12": two-object, heat/cool/clean and sliced tasks have more steps), then the
+// words of the last and of the second-to-last step again (FILM's normalisation applied), each
+// prefixed with its role (step_role_prefixes) unless it is a context marker ("put the mug in the
+// sink" → "zlput zlthe zlmug in zlsink"): the receptacle of the final placement is usually named there.
 inline void join_steps(std::span<const std::string> steps, std::string& out) {
   out.clear();
   for (const auto& s : steps) {
     out += s;
     out += ' ';
   }
+  out += "zn";
+  out += std::to_string(std::min<std::size_t>(steps.size(), 12));
+  out += ' ';
   std::vector<std::string_view> words;
   for (std::size_t r = 0; r < step_role_prefixes.size() && r < steps.size(); ++r) {
     const std::string key = film_instruction_key(steps[steps.size() - 1 - r]);
@@ -254,6 +270,7 @@ class statistical_parser {
   void field_log_probabilities(std::string_view goal, std::span<const std::string> steps, parser_workspace& ws) const {
     field_log_probabilities(goal, ws);
     if (steps.empty() || !step_model_) return;
+    add_goal_step_scores(steps, ws);
     detail::join_steps(steps, ws.step_text);
     step_model_->score_text(ws.step_text, ws, ws.step_scores);
     const std::size_t g = class_count(), sg = step_model_->class_count();
@@ -272,12 +289,67 @@ class statistical_parser {
     }
   }
 
+  /// The joint, constrained decoding of score blocks laid out as field_log_probabilities() fills them
+  /// (parse() is field_log_probabilities() then this); for analysing or re-weighting cached scores.
+  /// @throws std::invalid_argument when `scores` does not have task_type_count × class_count() values;
+  /// std::logic_error when the parser is empty.
+  [[nodiscard]] parsed_instruction decode_scores(const std::vector<float>& scores) const {
+    if (empty()) detail::raise<std::logic_error>("film::statistical_parser::decode_scores(): no model loaded");
+    detail::require(scores.size() == task_type_count * class_count(), "film::statistical_parser::decode_scores(): ",
+                    scores.size(), " scores, expected ", task_type_count * class_count());
+    return decode(scores);
+  }
+
+  /// Per goal_step_source and field (parser_field order), the weight of the goal model's own
+  /// log-probabilities of that step text added in parse(goal, steps) (all 0 unless set).
+  [[nodiscard]] std::array<std::array<float, parser_field_count>, goal_step_source_count> goal_step_weights() const noexcept {
+    return goal_step_weight_;
+  }
+
+  /// Sets the weights with which parse(goal, steps) adds the goal model's per-field log-probabilities
+  /// of a step text (`source`: the last step, or all steps joined) to the scores, as it adds the step
+  /// model's: the goal model, trained on 10× more sentences, reads a placement step ("put the mug on
+  /// the night stand") as it reads a goal. Used only when the parser has a step model.
+  /// @throws std::invalid_argument for negative or non-finite weights.
+  void set_goal_step_weights(goal_step_source source, const std::array<double, parser_field_count>& weights) {
+    for (std::size_t f = 0; f < parser_field_count; ++f)
+      detail::require(std::isfinite(weights[f]) && weights[f] >= 0, "film::statistical_parser::set_goal_step_weights(): weight of ",
+                      to_string(static_cast<parser_field>(f)), " is ", weights[f], ", expected a finite number >= 0");
+    for (std::size_t f = 0; f < parser_field_count; ++f)
+      goal_step_weight_[static_cast<std::size_t>(source)][f] = static_cast<float>(weights[f]);
+  }
+
   /// Fills `ws.scores` with the per-field log-probabilities of every label, without the joint
   /// decoding (for analysis): one block of class_count() values per task type t (the argument fields
   /// conditioned on t), each block the fields concatenated in parser_field order and labels() order.
   void field_log_probabilities(std::string_view goal, parser_workspace& ws) const { score_text(goal, ws, ws.scores); }
 
  private:
+  // Adds the goal model's weighted log-probabilities of the step texts (goal_step_weight_) to ws.scores.
+  void add_goal_step_scores(std::span<const std::string> steps, parser_workspace& ws) const {
+    for (std::size_t src = 0; src < goal_step_source_count; ++src) {
+      const auto& w = goal_step_weight_[src];
+      if (std::all_of(w.begin(), w.end(), [](float v) { return v == 0.0f; })) continue;
+      ws.goal_step_text.clear();
+      if (static_cast<goal_step_source>(src) == goal_step_source::last_step) {
+        ws.goal_step_text = steps.back();
+      } else {
+        for (const auto& st : steps) {
+          ws.goal_step_text += st;
+          ws.goal_step_text += ' ';
+        }
+      }
+      score_text(ws.goal_step_text, ws, ws.goal_step_scores);
+      const std::size_t g = class_count();
+      for (std::size_t t = 0; t < task_type_count; ++t) {
+        float* b = ws.scores.data() + t * g;
+        const float* s = ws.goal_step_scores.data() + t * g;
+        for (std::size_t f = 0; f < parser_field_count; ++f)
+          for (std::size_t k = offset_[f]; k < offset_[f + 1]; ++k) b[k] += w[f] * s[k];
+      }
+    }
+  }
+
   // The per-field log-probabilities of `text` into `scores` (ws's other buffers are scratch).
   void score_text(std::string_view text, parser_workspace& ws, std::vector<float>& scores) const {
     ws.key = film_instruction_key(text);
@@ -325,9 +397,15 @@ class statistical_parser {
 
   /// The model as text (the format of save()).
   /// Format 3 is a goal model; format 4 is a goal model followed by `steps <6 weights>` (parser_field
-  /// order) and the step model (both in the body format of format 3).
+  /// order) and the step model (both in the body format of format 3); format 5 is format 4 followed by
+  /// `goal_steps <12 weights>` (goal_step_weights(), last step then all steps), written when one of
+  /// them is not 0.
   [[nodiscard]] std::string serialize() const {
-    std::string out = step_model_ ? "film_statistical_parser 4\n" : "film_statistical_parser 3\n";
+    bool goal_steps = false;
+    for (const auto& ws : goal_step_weight_)
+      for (const float w : ws) goal_steps = goal_steps || w != 0.0f;
+    goal_steps = goal_steps && step_model_;
+    std::string out = goal_steps ? "film_statistical_parser 5\n" : step_model_ ? "film_statistical_parser 4\n" : "film_statistical_parser 3\n";
     serialize_body(out);
     if (step_model_) {
       char wbuf[32];
@@ -339,6 +417,17 @@ class statistical_parser {
       }
       out += '\n';
       step_model_->serialize_body(out);
+    }
+    if (goal_steps) {
+      char wbuf[32];
+      out += "goal_steps";
+      for (const auto& ws : goal_step_weight_)
+        for (const float w : ws) {
+          out += ' ';
+          const auto r = std::to_chars(wbuf, wbuf + sizeof wbuf, w);
+          out.append(wbuf, r.ptr);
+        }
+      out += '\n';
     }
     return out;
   }
@@ -436,9 +525,18 @@ class statistical_parser {
     };
     std::vector<std::string_view> tok;
     detail::split_words(next_line(), tok);
-    if (tok.size() != 2 || tok[0] != "film_statistical_parser" || (tok[1] != "3" && tok[1] != "4"))
-      fail("expected header 'film_statistical_parser 3' or 'film_statistical_parser 4'");
-    const bool with_steps = tok[1] == "4";
+    if (tok.size() != 2 || tok[0] != "film_statistical_parser" || (tok[1] != "3" && tok[1] != "4" && tok[1] != "5"))
+      fail("expected header 'film_statistical_parser 3', '... 4' or '... 5'");
+    const bool with_steps = tok[1] != "3", with_goal_steps = tok[1] == "5";
+    const auto read_weights = [&](std::span<const std::string_view> t, std::span<double> w) {
+      for (std::size_t f = 0; f < w.size(); ++f) {
+        float v = 0;
+        const auto [pv, ev] = std::from_chars(t[f].data(), t[f].data() + t[f].size(), v);
+        if (ev != std::errc{} || pv != t[f].data() + t[f].size() || !std::isfinite(v) || !(v >= 0))
+          fail(detail::concat("step weight '", t[f], "' is not a finite number >= 0"));
+        w[f] = v;
+      }
+    };
     const auto read_model = [&](statistical_parser& p) {
       for (std::size_t f = 0; f < parser_field_count; ++f) {
         const auto field = static_cast<parser_field>(f);
@@ -553,17 +651,20 @@ class statistical_parser {
       detail::split_words(next_line(), tok);
       if (tok.size() != parser_field_count + 1 || tok[0] != "steps") fail("expected 'steps <6 weights>'");
       std::array<double, parser_field_count> w{};
-      for (std::size_t f = 0; f < parser_field_count; ++f) {
-        const auto t = tok[f + 1];
-        float v = 0;
-        const auto [pv, ev] = std::from_chars(t.data(), t.data() + t.size(), v);
-        if (ev != std::errc{} || pv != t.data() + t.size() || !std::isfinite(v) || !(v >= 0))
-          fail(detail::concat("step weight '", t, "' is not a finite number >= 0"));
-        w[f] = v;
-      }
+      read_weights(std::span<const std::string_view>(tok).subspan(1), w);
       statistical_parser steps;
       read_model(steps);
       model.set_step_model(std::move(steps), w);
+    }
+    if (with_goal_steps) {
+      detail::split_words(next_line(), tok);
+      if (tok.size() != goal_step_source_count * parser_field_count + 1 || tok[0] != "goal_steps")
+        fail(detail::concat("expected 'goal_steps <", goal_step_source_count * parser_field_count, " weights>'"));
+      for (std::size_t src = 0; src < goal_step_source_count; ++src) {
+        std::array<double, parser_field_count> w{};
+        read_weights(std::span<const std::string_view>(tok).subspan(1 + src * parser_field_count, parser_field_count), w);
+        model.set_goal_step_weights(static_cast<goal_step_source>(src), w);
+      }
     }
     return model;
   }
@@ -822,6 +923,7 @@ class statistical_parser {
   std::shared_ptr<const statistical_parser> step_model_;  // model of the joined step instructions, or null
   std::array<float, parser_field_count> step_weight_{};    // per field, the weight of its log-probabilities
   std::vector<int> step_index_;                            // own label index → step model's label index or -1
+  std::array<std::array<float, parser_field_count>, goal_step_source_count> goal_step_weight_{};  // goal model on step texts
   parser_workspace ws_;
 };
 
