@@ -11,6 +11,7 @@
 #include <film/testing/archetypes.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -129,4 +130,73 @@ TEST_CASE("agent episodes: pick_two never picks up again the object it placed (e
   INFO("re-picked with the option: " << with << with_notes << "; without: " << without << without_notes);
   CHECK(with == 0);
   CHECK(without > 0);  // the case exists: the placed object is in view right after the put
+}
+
+namespace {
+// After a put into a SinkBasin: whether the next successful pickup took another object of the same
+// class although the one put there was in view.
+struct repick_env {
+  film::sim::simulator& sim;
+  std::size_t& wrong;
+  std::string put_id;
+  bool after_basin_put = false;
+  film::observation reset() { return sim.reset(); }
+  film::step_result step(const film::action& a) {
+    const auto& st = sim.state();
+    const std::int32_t held = st.agent.held;
+    const bool put_visible = after_basin_put && a.kind == film::action_kind::pickup_object &&
+                             std::isfinite(sim.nearest_distance(st.find(put_id)));
+    film::step_result r = sim.step(a);
+    if (r.success && a.kind == film::action_kind::put_object && held >= 0) {
+      const auto& o = sim.state().objects[static_cast<std::size_t>(held)];
+      after_basin_put = o.parent >= 0 && film::alfred_class_name(sim.state().objects[static_cast<std::size_t>(o.parent)].cls) == "SinkBasin";
+      put_id = o.id;
+    }
+    if (r.success && a.kind == film::action_kind::pickup_object && after_basin_put) {
+      const auto& took = sim.state().objects[static_cast<std::size_t>(sim.state().agent.held)];
+      if (put_visible && took.cls == sim.state().objects[static_cast<std::size_t>(sim.state().find(put_id))].cls &&
+          took.id != put_id)
+        ++wrong;
+      after_basin_put = false;
+    }
+    return r;
+  }
+};
+}  // namespace
+
+TEST_CASE("agent episodes: after washing, the agent picks up the object it washed (repick_from_state_receptacle)",
+          "[agent][e2e][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  std::vector<std::filesystem::path> trajs;
+  for (const auto& task : std::filesystem::directory_iterator(*alfred / "json_2.1.0" / "valid_seen"))
+    if (task.path().filename().string().starts_with("pick_clean_then_place_in_recep"))
+      for (const auto& trial : std::filesystem::directory_iterator(task.path())) trajs.push_back(trial.path() / "traj_data.json");
+  std::sort(trajs.begin(), trajs.end());
+  REQUIRE(trajs.size() > 20);
+  const auto base = film::testing::test_seed(13);
+  INFO("base seed " << base);
+  const auto wrong_pickups = [&](bool rule, std::string& notes) {
+    std::size_t wrong = 0;
+    for (std::size_t k = 0; k < trajs.size(); ++k) {
+      const std::size_t before = wrong;
+      const auto ep = film::sim::import_alfred(trajs[k], *alfred / "layouts");
+      auto cfg = film::presets::film_sim();
+      film::presets::enable_film_plus(cfg);
+      cfg.repick_from_state_receptacle = rule;
+      gt_agent a(film::ground_truth_perception{}, film::ground_truth_perception{}, film::testing::instruction_parser_archetype{},
+                 film::receptacle_prior_search<8>{}, cfg);
+      film::sim::simulator sim(ep.start);
+      repick_env env{sim, wrong, {}, false};
+      (void)film::run_episode(env, a, ep.start.goal.sentence, film::instruction_of(ep.start.goal), film::derive_seed(base, k));
+      if (wrong > before) notes += " " + ep.task;
+    }
+    return wrong;
+  };
+  std::string with_notes, without_notes;
+  const std::size_t with = wrong_pickups(true, with_notes), without = wrong_pickups(false, without_notes);
+  INFO("pickups of another instance while the washed one was in view: with the rule " << with << with_notes
+       << "; without " << without << without_notes);
+  CHECK(with == 0);
+  CHECK(without > 0);  // the case exists (e.g. a second butter knife beside the basin)
 }

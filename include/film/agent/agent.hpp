@@ -150,6 +150,7 @@ class agent {
     deleted_.assign(map_.plane_size(), 0);
     placed_.assign(map_.plane_size(), 0);
     puts_done_ = 0;
+    held_class_ = put_class_ = put_receptacle_ = no_class;
     navigator_.reset();
     if (valid_instruction_) {
       automaton_.reset(std::move(*list));
@@ -208,7 +209,7 @@ class agent {
   /// automaton, then perceives the new frame into the map.
   void observe(const step_result& r) {
     const bool changed = frame_changed(r.obs);
-    bool mark_placed = false;
+    bool mark_placed = false, mark_put = false;
     const outcome_report rep = automaton_.observe({r.success, changed, true});
     agent_log_entry& e = log_.back();
     e.env_success = r.success;
@@ -217,10 +218,19 @@ class agent {
     decisions_log_.push_back({static_cast<std::uint32_t>(e.subtask_index), e.target, e.target_on_map,
                               e.target_in_view, e.action, r.success, r.error});
     if (rep.success) apply_motion(last_action_);
-    if (rep.success && last_action_.kind == action_kind::pickup_object) holding_ = true;
+    if (rep.success && last_action_.kind == action_kind::pickup_object) {
+      holding_ = true;
+      held_class_ = e.target;
+    }
     if (rep.success && last_action_.kind == action_kind::put_object) {
       holding_ = false;
       mark_placed = ++puts_done_ == 1 && instruction_.type == task_type::pick_two_obj_and_place;
+      put_class_ = held_class_;
+      put_receptacle_ = e.target;
+      if (cfg_.repick_from_state_receptacle && changes_state(put_receptacle_)) {
+        prev_labels_ = labels_;  // the frame the put was chosen on
+        mark_put = true;
+      }
       put_mask_.assign(r.obs.height_px * r.obs.width_px, 0);
       (void)put_mask_from_frames(prev_rgb_view(), r.obs.rgb_image(),
                                  make_view(put_mask_.data(), r.obs.height_px, r.obs.width_px), frame_ws_);
@@ -239,6 +249,7 @@ class agent {
     // After the frame that shows the object on the receptacle is in the map (before it, the map
     // holds the object where it was picked up, so nothing near the receptacle would be marked).
     if (mark_placed) mark_placed_object();
+    if (mark_put) mark_put_object();
   }
 
   // ---- what the agent exposes ----
@@ -350,42 +361,87 @@ class agent {
     if (cfg_.exclude_placed_from_view && puts_done_ > 0 && cls == instruction_.object_target &&
         instruction_.type == task_type::pick_two_obj_and_place)
       drop_placed_instances(want);
+    if (cfg_.repick_from_state_receptacle && put_class_ >= 0 && cls == put_class_ && changes_state(put_receptacle_))
+      keep_instances_in_receptacle(want);
     const auto best = static_cast<std::int32_t>(std::max_element(counts_.begin(), counts_.end()) - counts_.begin());
     if (counts_[static_cast<std::size_t>(best)] == 0) return;
     for (std::size_t i = 0; i < n; ++i) out[i] = (labels_[i] == want && instances_[i] == best) ? 1 : 0;
   }
 
-  /// agent_config::exclude_placed_from_view: zeroes counts_[k] of every instance of label `want`
-  /// most of whose pixels (with depth) project within one cell of the placed object's cells. A
-  /// pixel's map point comes from its planar depth, the camera model, the tracked horizon and pose.
-  void drop_placed_instances(class_id want) {
+  /// Calls `f(pixel index, map cell)` for every pixel of the current frame with a depth for which
+  /// `keep(pixel index)` holds. The pixel's map point comes from its planar depth, the camera model,
+  /// the tracked horizon and the odometry pose (the cell may be off the grid).
+  template <class Keep, class F>
+  void for_each_pixel_cell(Keep&& keep, F&& f) const {
     const std::size_t n = labels_.size(), w = frame_w_;
-    placed_hits_.assign(counts_.size(), 0);
-    placed_seen_.assign(counts_.size(), 0);
     const double h = deg_to_rad(automaton_.state().horizon_deg), ch = std::cos(h), sh = std::sin(h);
     const double t = deg_to_rad(pose_.theta_deg), ct = std::cos(t), st = std::sin(t);
-    const std::int64_t rows = static_cast<std::int64_t>(map_.rows()), cols = static_cast<std::int64_t>(map_.cols());
     for (std::size_t i = 0; i < n; ++i) {
-      if (labels_[i] != want || instances_[i] < 0) continue;
+      if (!keep(i)) continue;
       const double d = depth_buf_[i];
       if (!(d >= 0.0)) continue;  // NaN: no point
-      const auto k = static_cast<std::size_t>(instances_[i]);
       const double yc = (static_cast<double>(i / w) - camera_.cy_px) / camera_.fy_px;
       const double xc = (static_cast<double>(i % w) - camera_.cx_px) / camera_.fx_px;
       const double ahead = d * (ch - yc * sh), right = d * xc;
-      const cell c = cfg_.grid.to_cell(pose_.x_m + ahead * ct + right * st, pose_.y_m + ahead * st - right * ct);
-      ++placed_seen_[k];
-      bool hit = false;
-      for (std::int64_t dr = -1; dr <= 1 && !hit; ++dr)
-        for (std::int64_t dc = -1; dc <= 1 && !hit; ++dc) {
-          const std::int64_t r = c.row + dr, cc = c.col + dc;
-          hit = r >= 0 && cc >= 0 && r < rows && cc < cols && placed_[static_cast<std::size_t>(r * cols + cc)] != 0;
-        }
-      placed_hits_[k] += hit ? 1 : 0;
+      f(i, cfg_.grid.to_cell(pose_.x_m + ahead * ct + right * st, pose_.y_m + ahead * st - right * ct));
     }
-    for (std::size_t k = 0; k < counts_.size(); ++k)
-      if (placed_seen_[k] > 0 && 2 * placed_hits_[k] > placed_seen_[k]) counts_[k] = 0;
   }
+  /// True when `c` or one of its 8 neighbours is set in `cells` (a map plane).
+  [[nodiscard]] bool near_set(const std::vector<std::uint8_t>& cells, cell c) const noexcept {
+    const std::int64_t rows = static_cast<std::int64_t>(map_.rows()), cols = static_cast<std::int64_t>(map_.cols());
+    for (std::int64_t dr = -1; dr <= 1; ++dr)
+      for (std::int64_t dc = -1; dc <= 1; ++dc) {
+        const std::int64_t r = c.row + dr, cc = c.col + dc;
+        if (r >= 0 && cc >= 0 && r < rows && cc < cols && cells[static_cast<std::size_t>(r * cols + cc)] != 0) return true;
+      }
+    return false;
+  }
+  /// Per instance of label `want` in the frame: whether most of its pixels (with depth) lie within
+  /// one cell of `cells`. Fills on_cells_ (indexed like counts_).
+  void instances_on(class_id want, const std::vector<std::uint8_t>& cells) {
+    hits_.assign(counts_.size(), 0);
+    seen_.assign(counts_.size(), 0);
+    for_each_pixel_cell([&](std::size_t i) { return labels_[i] == want && instances_[i] >= 0; },
+                        [&](std::size_t i, cell c) {
+                          const auto k = static_cast<std::size_t>(instances_[i]);
+                          ++seen_[k];
+                          hits_[k] += near_set(cells, c) ? 1 : 0;
+                        });
+    on_cells_.assign(counts_.size(), 0);
+    for (std::size_t k = 0; k < counts_.size(); ++k) on_cells_[k] = seen_[k] > 0 && 2 * hits_[k] > seen_[k];
+  }
+  /// agent_config::exclude_placed_from_view: drops (counts_[k] = 0) the instances of `want` that lie
+  /// on the placed object's cells.
+  void drop_placed_instances(class_id want) {
+    instances_on(want, placed_);
+    for (std::size_t k = 0; k < counts_.size(); ++k)
+      if (on_cells_[k]) counts_[k] = 0;
+  }
+  /// agent_config::repick_from_state_receptacle: when an instance of `want` lies where the put
+  /// object appeared (put_cells_), drops every other instance.
+  void keep_instances_in_receptacle(class_id want) {
+    instances_on(want, put_cells_);
+    if (std::find(on_cells_.begin(), on_cells_.end(), std::uint8_t{1}) == on_cells_.end()) return;  // none: FILM's rule
+    for (std::size_t k = 0; k < counts_.size(); ++k)
+      if (!on_cells_[k]) counts_[k] = 0;
+  }
+  /// The receptacles whose contents change state: SinkBasin (clean), Microwave (heat), Fridge (cool).
+  [[nodiscard]] static bool changes_state(class_id c) noexcept {
+    return c >= 0 && (c == alfred_class("SinkBasin") || c == alfred_class("Microwave") || c == alfred_class("Fridge"));
+  }
+  /// After a put into a state-changing receptacle (SinkBasin, Microwave, Fridge), once the frame
+  /// after the put is perceived: the map cells of the pixels segmented as the put object's class
+  /// that were not that class in the frame before (prev_labels_) — where the object appeared.
+  void mark_put_object() {
+    put_cells_.assign(map_.plane_size(), 0);
+    const class_id want = static_cast<std::size_t>(put_class_) < vocabulary_size ? alias_[static_cast<std::size_t>(put_class_)] : put_class_;
+    if (prev_labels_.size() != labels_.size()) return;
+    for_each_pixel_cell([&](std::size_t i) { return labels_[i] == want && prev_labels_[i] != want; },
+                        [&](std::size_t, cell c) {
+                          if (map_.geometry().contains(c)) put_cells_[map_.geometry().index(c)] = 1;
+                        });
+  }
+
 
   [[nodiscard]] decision_facts facts_for(class_id cls) {
     decision_facts f;
@@ -590,7 +646,11 @@ class agent {
   std::vector<class_id> alias_;
   std::vector<std::int32_t> label_lut_;
   std::vector<std::uint8_t> deleted_, placed_, goal_, bin_, dil_;
-  std::vector<std::size_t> placed_hits_, placed_seen_;  // drop_placed_instances() scratch, per instance
+  std::vector<std::uint8_t> put_cells_;  // mark_put_object()
+  std::vector<std::int32_t> prev_labels_;  // labels of the frame a put was chosen on
+  class_id held_class_ = no_class, put_class_ = no_class, put_receptacle_ = no_class;  // last pickup / put
+  std::vector<std::size_t> hits_, seen_;   // instances_on() scratch, per instance
+  std::vector<std::uint8_t> on_cells_;
   std::size_t puts_done_ = 0;
   std::vector<std::int32_t> lab_;
   std::vector<component> components_;

@@ -40,6 +40,14 @@ struct agent_config {
   /// at the receptacle sees the object it just placed and picks it up again (the exclusion above
   /// only changes the map goal).
   bool exclude_placed_from_view = false;
+  /// Not in FILM (false = FILM: the largest instance in view, §5.2). After a put into a SinkBasin,
+  /// Microwave or Fridge, the pickup of the object put there takes, among the instances in view, one
+  /// whose pixels mostly project onto the cells where the object appeared at the put (pixels of its
+  /// class in the frame after the put that were not in the frame before, projected by the agent's
+  /// own depth, camera and pose), when there is one; otherwise FILM's rule. Without it the
+  /// agent may take another instance of the class next to the receptacle (a second butter knife
+  /// beside the sink, a slice left on the table), whose state did not change.
+  bool repick_from_state_receptacle = false;
   /// Not in FILM (false = FILM, §5.2: the target is visible when the minimum planar depth over its
   /// mask is ≤ the visibility distance). true: that minimum is taken over the distances ALFRED's
   /// visibility test measures (min_capsule_distance(): from the agent's vertical axis, computed from
@@ -97,13 +105,15 @@ namespace presets {
 /// Turns on film's options that are not FILM's rules (`film_eval --planner film+`; all off in
 /// film_alfred()): the planner's `stg_window_fallback` and `turn_on_blocked_diagonal`
 /// (docs/planning.md), the automaton's `waive_centring_after_failed_side_steps` = 2 (docs/subtask.md),
-/// `visibility_capsule_distance` and `exclude_placed_from_view` (docs/agent.md).
+/// `visibility_capsule_distance`, `exclude_placed_from_view` and `repick_from_state_receptacle`
+/// (docs/agent.md).
 inline void enable_film_plus(agent_config& c) {
   c.planning.stg_window_fallback = true;
   c.planning.turn_on_blocked_diagonal = true;
   c.automaton.waive_centring_after_failed_side_steps = 2;
   c.visibility_capsule_distance = true;
   c.exclude_placed_from_view = true;
+  c.repick_from_state_receptacle = true;
 }
 
 }  // namespace presets
