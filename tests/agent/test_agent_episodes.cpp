@@ -14,6 +14,7 @@
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "support/data.hpp"
@@ -72,6 +73,34 @@ TEST_CASE("agent episodes: results do not depend on the thread count", "[agent][
 }
 
 namespace {
+// The valid_seen trajectories of the task type whose folder names start with `type`.
+std::vector<std::filesystem::path> valid_seen_trajectories(const std::filesystem::path& alfred, std::string_view type) {
+  std::vector<std::filesystem::path> out;
+  for (const auto& task : std::filesystem::directory_iterator(alfred / "json_2.1.0" / "valid_seen"))
+    if (task.path().filename().string().starts_with(type))
+      for (const auto& trial : std::filesystem::directory_iterator(task.path())) out.push_back(trial.path() / "traj_data.json");
+  std::sort(out.begin(), out.end());
+  return out;
+}
+// Runs the film+ agent (configured further by `edit`) with gt perception and language on the
+// imported episode through `make_env(sim)`; returns the task name.
+template <class Edit, class MakeEnv>
+std::string run_film_plus(const std::filesystem::path& traj, const std::filesystem::path& alfred, std::uint64_t seed,
+                          Edit&& edit, MakeEnv&& make_env) {
+  const auto ep = film::sim::import_alfred(traj, alfred / "layouts");
+  auto cfg = film::presets::film_sim();
+  film::presets::enable_film_plus(cfg);
+  edit(cfg);
+  gt_agent a(film::ground_truth_perception{}, film::ground_truth_perception{}, film::testing::instruction_parser_archetype{},
+             film::receptacle_prior_search<8>{}, cfg);
+  film::sim::simulator sim(ep.start);
+  auto env = make_env(sim);
+  (void)film::run_episode(env, a, ep.start.goal.sentence, film::instruction_of(ep.start.goal), seed);
+  return ep.task;
+}
+}  // namespace
+
+namespace {
 // The object ids of the successful pickups and puts of one episode, in order.
 struct pick_put_log {
   std::vector<std::string> picked, placed;
@@ -96,11 +125,7 @@ TEST_CASE("agent episodes: pick_two never picks up again the object it placed (e
           "[agent][e2e][data]") {
   const auto alfred = film::testing::alfred_data_dir();
   FILM_REQUIRE_DATA(alfred, "ALFRED data");
-  std::vector<std::filesystem::path> trajs;
-  for (const auto& task : std::filesystem::directory_iterator(*alfred / "json_2.1.0" / "valid_seen"))
-    if (task.path().filename().string().starts_with("pick_two_obj_and_place"))
-      for (const auto& trial : std::filesystem::directory_iterator(task.path())) trajs.push_back(trial.path() / "traj_data.json");
-  std::sort(trajs.begin(), trajs.end());
+  const auto trajs = valid_seen_trajectories(*alfred, "pick_two_obj_and_place");
   REQUIRE(trajs.size() > 20);
   const auto base = film::testing::test_seed(11);
   INFO("base seed " << base);
@@ -108,19 +133,13 @@ TEST_CASE("agent episodes: pick_two never picks up again the object it placed (e
   const auto repicks = [&](bool exclude_from_view, std::string& notes) {
     std::size_t n = 0;
     for (std::size_t k = 0; k < trajs.size(); ++k) {
-      const auto ep = film::sim::import_alfred(trajs[k], *alfred / "layouts");
-      auto cfg = film::presets::film_sim();
-      film::presets::enable_film_plus(cfg);
-      cfg.exclude_placed_from_view = exclude_from_view;
-      gt_agent a(film::ground_truth_perception{}, film::ground_truth_perception{}, film::testing::instruction_parser_archetype{},
-                 film::receptacle_prior_search<8>{}, cfg);
-      film::sim::simulator sim(ep.start);
       pick_put_log log;
-      logging_env env{sim, log};
-      (void)film::run_episode(env, a, ep.start.goal.sentence, film::instruction_of(ep.start.goal), film::derive_seed(base, k));
+      const std::string task = run_film_plus(
+          trajs[k], *alfred, film::derive_seed(base, k), [&](film::agent_config& c) { c.exclude_placed_from_view = exclude_from_view; },
+          [&](film::sim::simulator& sim) { return logging_env{sim, log}; });
       if (log.picked.size() >= 2 && !log.placed.empty() && log.picked[1] == log.placed[0]) {
         ++n;
-        notes += " " + ep.task;
+        notes += " " + task;
       }
     }
     return n;
@@ -168,11 +187,7 @@ TEST_CASE("agent episodes: after washing, the agent picks up the object it washe
           "[agent][e2e][data]") {
   const auto alfred = film::testing::alfred_data_dir();
   FILM_REQUIRE_DATA(alfred, "ALFRED data");
-  std::vector<std::filesystem::path> trajs;
-  for (const auto& task : std::filesystem::directory_iterator(*alfred / "json_2.1.0" / "valid_seen"))
-    if (task.path().filename().string().starts_with("pick_clean_then_place_in_recep"))
-      for (const auto& trial : std::filesystem::directory_iterator(task.path())) trajs.push_back(trial.path() / "traj_data.json");
-  std::sort(trajs.begin(), trajs.end());
+  const auto trajs = valid_seen_trajectories(*alfred, "pick_clean_then_place_in_recep");
   REQUIRE(trajs.size() > 20);
   const auto base = film::testing::test_seed(13);
   INFO("base seed " << base);
@@ -180,16 +195,10 @@ TEST_CASE("agent episodes: after washing, the agent picks up the object it washe
     std::size_t wrong = 0;
     for (std::size_t k = 0; k < trajs.size(); ++k) {
       const std::size_t before = wrong;
-      const auto ep = film::sim::import_alfred(trajs[k], *alfred / "layouts");
-      auto cfg = film::presets::film_sim();
-      film::presets::enable_film_plus(cfg);
-      cfg.repick_from_state_receptacle = rule;
-      gt_agent a(film::ground_truth_perception{}, film::ground_truth_perception{}, film::testing::instruction_parser_archetype{},
-                 film::receptacle_prior_search<8>{}, cfg);
-      film::sim::simulator sim(ep.start);
-      repick_env env{sim, wrong, {}, false};
-      (void)film::run_episode(env, a, ep.start.goal.sentence, film::instruction_of(ep.start.goal), film::derive_seed(base, k));
-      if (wrong > before) notes += " " + ep.task;
+      const std::string task = run_film_plus(
+          trajs[k], *alfred, film::derive_seed(base, k), [&](film::agent_config& c) { c.repick_from_state_receptacle = rule; },
+          [&](film::sim::simulator& sim) { return repick_env{sim, wrong, {}, false}; });
+      if (wrong > before) notes += " " + task;
     }
     return wrong;
   };

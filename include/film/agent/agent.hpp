@@ -227,10 +227,11 @@ class agent {
       mark_placed = ++puts_done_ == 1 && instruction_.type == task_type::pick_two_obj_and_place;
       put_class_ = held_class_;
       put_receptacle_ = e.target;
-      if (cfg_.repick_from_state_receptacle && changes_state(put_receptacle_)) {
-        prev_labels_ = labels_;  // the frame the put was chosen on
-        mark_put = true;
-      }
+      // Where the object appeared is needed by repick_from_state_receptacle and, for the first
+      // put of pick_two_obj_and_place, by exclude_placed_from_view.
+      mark_put = (cfg_.repick_from_state_receptacle && changes_state(put_receptacle_)) ||
+                 (cfg_.exclude_placed_from_view && mark_placed);
+      if (mark_put) prev_labels_ = labels_;  // the frame the put was chosen on
       put_mask_.assign(r.obs.height_px * r.obs.width_px, 0);
       (void)put_mask_from_frames(prev_rgb_view(), r.obs.rgb_image(),
                                  make_view(put_mask_.data(), r.obs.height_px, r.obs.width_px), frame_ws_);
@@ -248,8 +249,11 @@ class agent {
     perceive(r.obs);
     // After the frame that shows the object on the receptacle is in the map (before it, the map
     // holds the object where it was picked up, so nothing near the receptacle would be marked).
-    if (mark_placed) mark_placed_object();
     if (mark_put) mark_put_object();
+    if (mark_placed) {
+      if (cfg_.exclude_placed_from_view) placed_ = put_cells_;  // exactly where it appeared
+      else mark_placed_object();
+    }
   }
 
   // ---- what the agent exposes ----

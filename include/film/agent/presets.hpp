@@ -34,11 +34,14 @@ struct agent_config {
   /// learned path filters detections inside the receptacle's box (§1.10). 0 = off; else the radius
   /// (cells) around the receptacle region within which object cells are excluded.
   std::size_t exclude_placed_radius_cells = 10;
-  /// Not in FILM (false = FILM). pick_two_obj_and_place, after the first put: the interaction
-  /// target in the frame is never an instance of the object whose pixels mostly project (by the
-  /// agent's own depth, camera and pose) onto those excluded cells. Without it the agent standing
-  /// at the receptacle sees the object it just placed and picks it up again (the exclusion above
-  /// only changes the map goal).
+  /// Not in FILM (false = FILM). pick_two_obj_and_place, after the first put: the excluded cells
+  /// are exactly those where the object appeared at the put (pixels of its class in the frame after
+  /// the put that were not in the frame before, projected by the agent's own depth, camera and
+  /// pose) instead of its cells within `exclude_placed_radius_cells` of any receptacle of the class
+  /// (which also hides a second object standing on that furniture, e.g. on a dresser above the
+  /// drawer), and the interaction target in the frame is never an instance whose pixels mostly
+  /// project onto them. Without it the agent standing at the receptacle sees the object it just
+  /// placed and picks it up again (the radius exclusion only changes the map goal).
   bool exclude_placed_from_view = false;
   /// Not in FILM (false = FILM: the largest instance in view, §5.2). After a put into a SinkBasin,
   /// Microwave or Fridge, the pickup of the object put there takes, among the instances in view, one
