@@ -82,7 +82,7 @@ inline constexpr std::array<episode_class_size, 84> episode_class_sizes{{
     {"Drawer", 0.45, 0.15, 0.45, ep::top},
     {"Dresser", 1.00, 0.80, 0.50, ep::bottom},
     {"Egg", 0.05, 0.06, 0.05, ep::bottom},
-    {"Faucet", 0.10, 0.30, 0.10, ep::bottom},
+    {"Faucet", 0.10, 0.30, 0.10, ep::centre},  // recorded 0.11–0.39 m above its basin: mid-height, not the base
     {"FloorLamp", 0.40, 1.70, 0.40, ep::bottom},
     {"Fork", 0.20, 0.03, 0.04, ep::bottom},
     {"Fridge", 0.75, 1.35, 0.75, ep::raised},
