@@ -7,7 +7,7 @@
 // Training is deterministic for a given --seed.
 //
 // With --alfred DIR, a step model is trained on the step-by-step instructions (high_descs) of
-// DIR/json_2.1.0/train/**/traj_data.json and stored in the same file (format 4; 5 with goal-step weights), for
+// DIR/json_2.1.0/train/**/traj_data.json and stored in the same file (format 4; 5 with goal-step weights; 6 with each-step weights), for
 // statistical_parser::parse(goal, steps):
 //
 //   film_train_parser --train ../shared/data/alfred/train_annotations.jsonl --alfred ../shared/data/alfred
@@ -73,6 +73,7 @@ int main(int argc, char** argv) {
   std::vector<double> step_weights{0.5, 0.5, 0.5, 0.5, 0.5, 0.5};
   std::vector<double> goal_step_weights(2 * film::parser_field_count, 0.0);
   int folds = 0;
+  bool nested = false;
   app.add_option("--train", train_path, "train_annotations.jsonl or a folder of traj_data.json files")->required();
   app.add_option("--output,-o", output, "model file to write")->required();
   app.add_option("--eval", eval_path, "optional: annotations to evaluate on after training (jsonl or folder)");
@@ -93,20 +94,24 @@ int main(int argc, char** argv) {
       ->expected(6)
       ->capture_default_str();
   app.add_option("--goal-step-weights", goal_step_weights,
-                 "12 weights (last step, then all steps; type object parent mrecep toggle sliced each) of the goal "
-                 "model's own log-probabilities of the step texts")
-      ->expected(12)
+                 "12 or 18 weights (last step, all steps, then optionally each step max-pooled; type object parent "
+                 "mrecep toggle sliced each) of the goal model's own log-probabilities of the step texts")
+      ->expected(12, 18)
       ->capture_default_str();
   app.add_option("--step-epochs", step_opt.epochs, "step model: passes over the data")->capture_default_str();
   app.add_option("--step-min-count", step_opt.min_feature_count, "step model: minimum sentences per feature")->capture_default_str();
   app.add_option("--step-l2", step_opt.l2, "step model: L2 penalty")->capture_default_str();
   app.add_option("--folds", folds, "with --alfred: K-fold cross-validation over the trajectories with steps; selects the step weights")
       ->check(CLI::Range(2, 20));
+  app.add_flag("--nested", nested, "with --folds: also a nested cross-validation of the weight selection");
   app.add_option("--cv-errors", cv_errors, "with --folds: write the wrong goal+steps parses (selected weights) here");
   CLI11_PARSE(app, argc, argv);
   step_opt.seed = opt.seed;
   step_opt.tuple_prior_weight = 0;  // the goal model's prior is the one used in decoding
   try {
+    if (goal_step_weights.size() != 12 && goal_step_weights.size() != 18)
+      throw std::invalid_argument("--goal-step-weights: " + std::to_string(goal_step_weights.size()) +
+                                  " values, expected 12 or 18");
     const auto data = film::read_alfred_goals(train_path);
     std::printf("read %zu goal sentences from %s\n", data.size(), train_path.c_str());
     std::vector<film::labelled_goal> step_data;
@@ -114,12 +119,14 @@ int main(int argc, char** argv) {
       step_data = film::read_alfred_goals(std::filesystem::path(alfred) / "json_2.1.0" / "train");
       std::printf("read %zu annotations with steps from %s/json_2.1.0/train\n", step_data.size(), alfred.c_str());
     }
-    // weights[0..5]: the step model's; [6..11]: the goal model on the last step; [12..17]: on all steps.
+    // weights[0..5]: the step model's; [6..11]: the goal model on the last step; [12..17]: on all
+    // steps; [18..23]: on each step, max-pooled.
     constexpr std::size_t nf = film::parser_field_count;
-    std::array<double, 3 * nf> weights{};
+    constexpr std::size_t nsrc = 1 + film::goal_step_source_count;
+    std::array<double, nsrc * nf> weights{};
     std::copy(step_weights.begin(), step_weights.end(), weights.begin());
     std::copy(goal_step_weights.begin(), goal_step_weights.end(), weights.begin() + nf);
-    const auto apply = [&](film::statistical_parser& m, const std::array<double, 3 * nf>& w) {
+    const auto apply = [&](film::statistical_parser& m, const std::array<double, nsrc * nf>& w) {
       std::array<double, nf> part{};
       std::copy_n(w.begin(), nf, part.begin());
       m.set_step_weights(part);
@@ -127,8 +134,10 @@ int main(int argc, char** argv) {
       m.set_goal_step_weights(film::goal_step_source::last_step, part);
       std::copy_n(w.begin() + 2 * nf, nf, part.begin());
       m.set_goal_step_weights(film::goal_step_source::all_steps, part);
+      std::copy_n(w.begin() + 3 * nf, nf, part.begin());
+      m.set_goal_step_weights(film::goal_step_source::each_step, part);
     };
-    const auto first = [&](const std::array<double, 3 * nf>& w) {
+    const auto first = [&](const std::array<double, nsrc * nf>& w) {
       std::array<double, nf> part{};
       std::copy_n(w.begin(), nf, part.begin());
       return part;
@@ -162,7 +171,7 @@ int main(int argc, char** argv) {
         std::printf("fold %d: %zu goal sentences, %zu with steps for training, %zu held out\n", k, goal_train.size(),
                     step_train.size(), held[static_cast<std::size_t>(k)].size());
       }
-      const auto cv = [&](const std::array<double, 3 * nf>& w, bool with_steps) {
+      const auto cv = [&](const std::array<double, nsrc * nf>& w, bool with_steps) {
         film::parser_evaluation ev;
         for (std::size_t k = 0; k < models.size(); ++k) {
           apply(models[k], w);
@@ -175,7 +184,7 @@ int main(int argc, char** argv) {
       // is scored by re-decoding only (the selection below).
       struct cached {
         std::vector<float> goal;
-        std::array<std::vector<float>, 3> source;
+        std::array<std::vector<float>, nsrc> source;
         const film::labelled_goal* gold = nullptr;
         std::size_t model = 0;
       };
@@ -190,8 +199,8 @@ int main(int argc, char** argv) {
             c.model = k;
             m.field_log_probabilities(g.text, ws);
             c.goal = ws.scores;
-            for (std::size_t src = 0; src < 3; ++src) {
-              std::array<double, 3 * nf> unit{};
+            for (std::size_t src = 0; src < nsrc; ++src) {
+              std::array<double, nsrc * nf> unit{};
               std::fill_n(unit.begin() + static_cast<std::ptrdiff_t>(src * nf), nf, 1.0);
               apply(m, unit);
               m.field_log_probabilities(g.text, g.steps, ws);
@@ -202,14 +211,15 @@ int main(int argc, char** argv) {
           }
         }
       }
-      const auto cv_fast = [&](const std::array<double, 3 * nf>& w) {
+      const auto cv_fast = [&](const std::array<double, nsrc * nf>& w, const auto& use) {
         film::parser_evaluation ev;
         std::vector<float> sc;
         for (const auto& c : cache) {
+          if (!use(c)) continue;
           const auto& m = models[c.model];
           sc = c.goal;
           const std::size_t g = m.class_count();
-          for (std::size_t src = 0; src < 3; ++src)
+          for (std::size_t src = 0; src < nsrc; ++src)
             for (std::size_t t = 0; t < film::task_type_count; ++t) {
               std::size_t k = t * g;
               for (std::size_t f = 0; f < nf; ++f) {
@@ -224,22 +234,38 @@ int main(int argc, char** argv) {
       };
       print_evaluation("cross-validation goal only", cv(weights, false));
       print_evaluation("cross-validation goal+steps (given weights)", cv(weights, true));
-      // Coordinate ascent: all five fields right first, then with toggle.
+      // Coordinate ascent from `start` on the cached annotations `use` accepts: all five fields right
+      // first, then with toggle. The each-step weights are searched only when 18 goal-step weights
+      // were given.
+      const std::size_t searched = nf + goal_step_weights.size();
       const auto objective = [](const film::parser_evaluation& ev) { return 4 * ev.all_five_correct + ev.all_six_correct; };
-      auto best = weights;
-      std::size_t best_score = objective(cv_fast(best));
-      for (int round = 0; round < 2; ++round)
-        for (std::size_t f = 0; f < weights.size(); ++f)
-          for (const double v : {0.0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0}) {
-            auto w = best;
-            w[f] = v;
-            const std::size_t score = objective(cv_fast(w));
-            if (score > best_score) {
-              best_score = score;
-              best = w;
+      const auto select = [&](const std::array<double, nsrc * nf>& start, const auto& use) {
+        auto best = start;
+        std::size_t best_score = objective(cv_fast(best, use));
+        for (int round = 0; round < 2; ++round)
+          for (std::size_t f = 0; f < searched; ++f)
+            for (const double v : {0.0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0}) {
+              auto w = best;
+              w[f] = v;
+              const std::size_t score = objective(cv_fast(w, use));
+              if (score > best_score) {
+                best_score = score;
+                best = w;
+              }
             }
-          }
-      weights = best;
+        return best;
+      };
+      if (nested) {
+        // Nested cross-validation: the weights selected on the other folds' annotations, scored on
+        // each fold's (an estimate of the accuracy free of the selection's optimism).
+        film::parser_evaluation ev;
+        for (std::size_t k = 0; k < models.size(); ++k) {
+          const auto w = select(weights, [k](const cached& c) { return c.model != k; });
+          add(ev, cv_fast(w, [k](const cached& c) { return c.model == k; }));
+        }
+        print_evaluation("nested cross-validation goal+steps (weights selected on the other folds)", ev);
+      }
+      weights = select(weights, [](const cached&) { return true; });
       std::printf("selected step weights:");
       for (const double w : weights) std::printf(" %g", w);
       std::printf("\n");

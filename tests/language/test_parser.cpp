@@ -5,6 +5,7 @@
 // measured figures, docs/language.md).
 #include <film/language/parser.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -417,6 +418,45 @@ TEST_CASE("parser: the goal model reads the last step as a goal, and round-trips
       const float wk = k < n_type ? w[0] : k < n_type + n_obj ? w[1] : k < n_type + n_obj + n_par ? w[2] : 0.0f;
       CHECK(w1.scores[i] == Approx(w2.scores[i] + wk * w3.scores[i]).margin(1e-4));
     }
+  }
+  // Each step alone, max-pooled: the scores are the goal's plus w_f × per label the maximum over the
+  // steps of the goal model's scores of that step.
+  {
+    auto e = q;
+    e.set_goal_step_weights(film::goal_step_source::all_steps, {0, 0, 0, 0, 0, 0});
+    e.set_goal_step_weights(film::goal_step_source::each_step, {1, 0, 0.5, 0, 0, 0});
+    const auto& g = with_steps[1];
+    REQUIRE(g.steps.size() >= 2);
+    film::parser_workspace w1, w2, w3;
+    e.field_log_probabilities(g.text, g.steps, w1);
+    e.field_log_probabilities(g.text, w2);
+    std::vector<float> pooled;
+    for (const auto& st : g.steps) {
+      e.field_log_probabilities(st, w3);
+      if (pooled.empty()) pooled = w3.scores;
+      for (std::size_t i = 0; i < pooled.size(); ++i) pooled[i] = std::max(pooled[i], w3.scores[i]);
+    }
+    REQUIRE(w1.scores.size() == pooled.size());
+    const std::size_t n_type = e.labels(film::parser_field::type).size(), n_obj = e.labels(film::parser_field::object).size(),
+                      n_par = e.labels(film::parser_field::parent).size();
+    std::size_t pooled_differs = 0;
+    for (std::size_t i = 0; i < w1.scores.size(); ++i) {
+      const std::size_t k = i % e.class_count();
+      const float wk = k < n_type ? 1.0f : k < n_type + n_obj ? 0.0f : k < n_type + n_obj + n_par ? 0.5f : 0.0f;
+      CHECK(w1.scores[i] == Approx(w2.scores[i] + wk * pooled[i]).margin(1e-4));
+      if (std::abs(pooled[i] - w3.scores[i]) > 1e-3f) ++pooled_differs;
+    }
+    CHECK(pooled_differs > 0);  // the maximum is not just the last step's scores
+    // Format 6: 18 goal-step weights, read back unchanged.
+    const std::string text6 = e.serialize();
+    CHECK(text6.rfind("film_statistical_parser 6\n", 0) == 0);
+    const auto r6 = film::statistical_parser::deserialize(text6, "memory");
+    CHECK(r6.serialize() == text6);
+    CHECK(r6.goal_step_weights() == e.goal_step_weights());
+    std::string bad6 = text6;
+    bad6.replace(0, 26, "film_statistical_parser 5\n");
+    CHECK_THROWS_WITH(film::statistical_parser::deserialize(bad6, "m.txt"),
+                      Catch::Matchers::Contains("m.txt line") && Catch::Matchers::Contains("12 weights"));
   }
   // Format 5: format 4 and the goal-step weights.
   const std::string text = p.serialize();

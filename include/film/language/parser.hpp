@@ -110,16 +110,18 @@ struct parser_workspace {
   std::vector<float> step_scores;         ///< the step model's score blocks (its own label order)
   std::string goal_step_text;             ///< a step text scored by the goal model
   std::vector<float> goal_step_scores;    ///< the goal model's score blocks of `goal_step_text`
+  std::vector<float> goal_step_pool;      ///< per label, the maximum over the steps of `goal_step_scores`
 };
 
 /// Step texts the goal model itself scores in parse(goal, steps) (statistical_parser::set_goal_step_weights()).
 enum class goal_step_source : std::uint8_t {
   last_step,  ///< the last step instruction alone (usually the final placement: "put the mug on the desk")
   all_steps,  ///< the step instructions joined by spaces
+  each_step,  ///< each step instruction alone, per label the maximum log-probability over the steps
 };
 
-/// Number of goal_step_source values (2).
-inline constexpr std::size_t goal_step_source_count = 2;
+/// Number of goal_step_source values (3).
+inline constexpr std::size_t goal_step_source_count = 3;
 
 namespace detail {
 /// Model weights are stored as integer multiples of 0.01.
@@ -331,19 +333,34 @@ class statistical_parser {
       const auto& w = goal_step_weight_[src];
       if (std::all_of(w.begin(), w.end(), [](float v) { return v == 0.0f; })) continue;
       ws.goal_step_text.clear();
-      if (static_cast<goal_step_source>(src) == goal_step_source::last_step) {
-        ws.goal_step_text = steps.back();
-      } else {
+      const auto source = static_cast<goal_step_source>(src);
+      if (source == goal_step_source::each_step) {
+        ws.goal_step_pool.clear();
         for (const auto& st : steps) {
-          ws.goal_step_text += st;
-          ws.goal_step_text += ' ';
+          score_text(st, ws, ws.goal_step_scores);
+          if (ws.goal_step_pool.empty()) {
+            ws.goal_step_pool = ws.goal_step_scores;
+          } else {
+            for (std::size_t i = 0; i < ws.goal_step_pool.size(); ++i)
+              ws.goal_step_pool[i] = std::max(ws.goal_step_pool[i], ws.goal_step_scores[i]);
+          }
         }
+      } else {
+        if (source == goal_step_source::last_step) {
+          ws.goal_step_text = steps.back();
+        } else {
+          for (const auto& st : steps) {
+            ws.goal_step_text += st;
+            ws.goal_step_text += ' ';
+          }
+        }
+        score_text(ws.goal_step_text, ws, ws.goal_step_scores);
       }
-      score_text(ws.goal_step_text, ws, ws.goal_step_scores);
+      const std::vector<float>& scored = source == goal_step_source::each_step ? ws.goal_step_pool : ws.goal_step_scores;
       const std::size_t g = class_count();
       for (std::size_t t = 0; t < task_type_count; ++t) {
         float* b = ws.scores.data() + t * g;
-        const float* s = ws.goal_step_scores.data() + t * g;
+        const float* s = scored.data() + t * g;
         for (std::size_t f = 0; f < parser_field_count; ++f)
           for (std::size_t k = offset_[f]; k < offset_[f + 1]; ++k) b[k] += w[f] * s[k];
       }
@@ -399,13 +416,20 @@ class statistical_parser {
   /// Format 3 is a goal model; format 4 is a goal model followed by `steps <6 weights>` (parser_field
   /// order) and the step model (both in the body format of format 3); format 5 is format 4 followed by
   /// `goal_steps <12 weights>` (goal_step_weights(), last step then all steps), written when one of
-  /// them is not 0.
+  /// them is not 0; format 6 is format 4 followed by `goal_steps <18 weights>` (last step, all steps,
+  /// each step), written when an each-step weight is not 0.
   [[nodiscard]] std::string serialize() const {
     bool goal_steps = false;
     for (const auto& ws : goal_step_weight_)
       for (const float w : ws) goal_steps = goal_steps || w != 0.0f;
     goal_steps = goal_steps && step_model_;
-    std::string out = goal_steps ? "film_statistical_parser 5\n" : step_model_ ? "film_statistical_parser 4\n" : "film_statistical_parser 3\n";
+    const auto& each = goal_step_weight_[static_cast<std::size_t>(goal_step_source::each_step)];
+    const bool each_step = goal_steps && std::any_of(each.begin(), each.end(), [](float v) { return v != 0.0f; });
+    const std::size_t goal_step_sources = each_step ? goal_step_source_count : goal_step_source_count - 1;
+    std::string out = each_step    ? "film_statistical_parser 6\n"
+                      : goal_steps ? "film_statistical_parser 5\n"
+                      : step_model_ ? "film_statistical_parser 4\n"
+                                    : "film_statistical_parser 3\n";
     serialize_body(out);
     if (step_model_) {
       char wbuf[32];
@@ -421,8 +445,8 @@ class statistical_parser {
     if (goal_steps) {
       char wbuf[32];
       out += "goal_steps";
-      for (const auto& ws : goal_step_weight_)
-        for (const float w : ws) {
+      for (std::size_t src = 0; src < goal_step_sources; ++src)
+        for (const float w : goal_step_weight_[src]) {
           out += ' ';
           const auto r = std::to_chars(wbuf, wbuf + sizeof wbuf, w);
           out.append(wbuf, r.ptr);
@@ -525,9 +549,10 @@ class statistical_parser {
     };
     std::vector<std::string_view> tok;
     detail::split_words(next_line(), tok);
-    if (tok.size() != 2 || tok[0] != "film_statistical_parser" || (tok[1] != "3" && tok[1] != "4" && tok[1] != "5"))
-      fail("expected header 'film_statistical_parser 3', '... 4' or '... 5'");
-    const bool with_steps = tok[1] != "3", with_goal_steps = tok[1] == "5";
+    if (tok.size() != 2 || tok[0] != "film_statistical_parser" || (tok[1] != "3" && tok[1] != "4" && tok[1] != "5" && tok[1] != "6"))
+      fail("expected header 'film_statistical_parser 3', '... 4', '... 5' or '... 6'");
+    const bool with_steps = tok[1] != "3", with_goal_steps = tok[1] == "5" || tok[1] == "6";
+    const std::size_t goal_step_sources = tok[1] == "6" ? goal_step_source_count : goal_step_source_count - 1;
     const auto read_weights = [&](std::span<const std::string_view> t, std::span<double> w) {
       for (std::size_t f = 0; f < w.size(); ++f) {
         float v = 0;
@@ -658,9 +683,9 @@ class statistical_parser {
     }
     if (with_goal_steps) {
       detail::split_words(next_line(), tok);
-      if (tok.size() != goal_step_source_count * parser_field_count + 1 || tok[0] != "goal_steps")
-        fail(detail::concat("expected 'goal_steps <", goal_step_source_count * parser_field_count, " weights>'"));
-      for (std::size_t src = 0; src < goal_step_source_count; ++src) {
+      if (tok.size() != goal_step_sources * parser_field_count + 1 || tok[0] != "goal_steps")
+        fail(detail::concat("expected 'goal_steps <", goal_step_sources * parser_field_count, " weights>'"));
+      for (std::size_t src = 0; src < goal_step_sources; ++src) {
         std::array<double, parser_field_count> w{};
         read_weights(std::span<const std::string_view>(tok).subspan(1 + src * parser_field_count, parser_field_count), w);
         model.set_goal_step_weights(static_cast<goal_step_source>(src), w);
