@@ -209,3 +209,31 @@ TEST_CASE("agent episodes: after washing, the agent picks up the object it washe
   CHECK(with == 0);
   CHECK(without > 0);  // the case exists (e.g. a second butter knife beside the basin)
 }
+
+TEST_CASE("agent episodes: a target FILM's mapping never registers is approached from its sightings (target_sighting)",
+          "[agent][e2e][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  // A cloth on the floor (below FILM's 5 cm obstacle band) and a tennis racket lying on the floor.
+  const std::vector<std::filesystem::path> trajs{
+      *alfred / "json_2.1.0/valid_seen/look_at_obj_in_light-Cloth-None-DeskLamp-303/trial_T20190908_170503_844252/traj_data.json",
+      *alfred / "json_2.1.0/valid_seen/look_at_obj_in_light-TennisRacket-None-DeskLamp-324/trial_T20190907_065522_867032/traj_data.json"};
+  const auto base = film::testing::test_seed(17);
+  INFO("base seed " << base);
+  const auto picked = [&](bool rule) {
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < trajs.size(); ++k) {
+      REQUIRE(std::filesystem::exists(trajs[k]));
+      pick_put_log log;
+      (void)run_film_plus(
+          trajs[k], *alfred, film::derive_seed(base, k), [&](film::agent_config& c) { c.target_sighting = rule; },
+          [&](film::sim::simulator& sim) { return logging_env{sim, log}; });
+      n += log.picked.empty() ? 0 : 1;
+    }
+    return n;
+  };
+  const std::size_t with = picked(true), without = picked(false);
+  INFO("episodes that picked up their object: with sightings " << with << " of 2, without " << without);
+  CHECK(with == 2);
+  CHECK(without < 2);  // FILM's map never holds these objects
+}

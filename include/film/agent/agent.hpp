@@ -149,6 +149,8 @@ class agent {
         label_lut_[i] = label_lut_[static_cast<std::size_t>(alias_[i])];
     deleted_.assign(map_.plane_size(), 0);
     placed_.assign(map_.plane_size(), 0);
+    sighted_.assign(map_.plane_size(), 0);
+    sighted_class_ = no_class;
     puts_done_ = 0;
     held_class_ = put_class_ = put_receptacle_ = no_class;
     navigator_.reset();
@@ -325,6 +327,7 @@ class agent {
     f.label_to_category = label_lut_;
     (void)projector_.project(f, pose_, map_, proj_ws_);
     map_.mark_agent(pose_);
+    if (cfg_.target_sighting) record_sighting();
     prev_rgb_ = obs.rgb;
   }
 
@@ -474,13 +477,40 @@ class agent {
   [[nodiscard]] bool excluded(class_id cls, std::size_t i) const noexcept {
     return deleted_[i] || (placed_[i] && cls == instruction_.object_target);
   }
-  [[nodiscard]] bool region_on_map(class_id cls) const {
+  /// The cells of class `cls`'s region: its map channel, plus (agent_config::target_sighting) where
+  /// it was seen as the current target; nullptr / false when there is none.
+  [[nodiscard]] const float* channel_or_null(class_id cls) const {
     const auto ch = channel_for(cls);
-    if (!ch) return false;
-    const float* p = map_.channel_data(*ch);
+    return ch ? map_.channel_data(*ch) : nullptr;
+  }
+  [[nodiscard]] bool sighted(class_id cls, std::size_t i) const noexcept {
+    return cfg_.target_sighting && cls == sighted_class_ && sighted_[i] != 0;
+  }
+  [[nodiscard]] bool region_cell(const float* channel, class_id cls, std::size_t i) const noexcept {
+    return ((channel != nullptr && channel[i] > 0.0f) || sighted(cls, i)) && !excluded(cls, i);
+  }
+  [[nodiscard]] bool region_on_map(class_id cls) const {
+    const float* p = channel_or_null(cls);
+    if (p == nullptr && !(cfg_.target_sighting && cls == sighted_class_)) return false;
     for (std::size_t i = 0; i < map_.plane_size(); ++i)
-      if (p[i] > 0.0f && !excluded(cls, i)) return true;
+      if (region_cell(p, cls, i)) return true;
     return false;
+  }
+  /// agent_config::target_sighting: the map cells of the current target's largest instance in this
+  /// frame (its pixels projected by depth, camera and pose), whatever FILM's height band and point
+  /// threshold let into the map. Cleared when the target class changes or its region is deleted.
+  void record_sighting() {
+    const class_id cls = automaton_.target_class();
+    if (cls < 0) return;
+    if (cls != sighted_class_) {
+      std::fill(sighted_.begin(), sighted_.end(), std::uint8_t{0});
+      sighted_class_ = cls;
+    }
+    target_mask(cls, sight_mask_);
+    for_each_pixel_cell([&](std::size_t i) { return sight_mask_[i] != 0; },
+                        [&](std::size_t, cell c) {
+                          if (map_.geometry().contains(c)) sighted_[map_.geometry().index(c)] = 1;
+                        });
   }
   /// After the first put of pick_two_obj_and_place: the object's cells within
   /// exclude_placed_radius_cells of the receptacle's region are the placed object.
@@ -510,11 +540,12 @@ class agent {
   goal_kind build_goal(bool found) {
     goal_.assign(map_.plane_size(), 0);
     if (found) {
-      const float* p = map_.channel_data(*channel_for(automaton_.target_class()));
+      const class_id cls = automaton_.target_class();
+      const float* p = channel_or_null(cls);
       double sr = 0, sc = 0;
       std::size_t n = 0;
       for (std::size_t i = 0; i < map_.plane_size(); ++i)
-        if (p[i] > 0.0f && !excluded(automaton_.target_class(), i)) {
+        if (region_cell(p, cls, i)) {
           goal_[i] = 1;
           sr += static_cast<double>(i / map_.cols());
           sc += static_cast<double>(i % map_.cols());
@@ -590,14 +621,13 @@ class agent {
   /// FILM_SPEC §1.11: binarise the goal channel, dilate by disk(r), label 8-connected, and delete the
   /// component (background included, as FILM) whose mean cell is nearest the agent.
   void delete_nearest_region(class_id cls) {
-    const auto ch = channel_for(cls);
-    if (!ch) return;
+    const float* p = channel_or_null(cls);
+    if (p == nullptr && !(cfg_.target_sighting && cls == sighted_class_)) return;
     const std::size_t rows = map_.rows(), cols = map_.cols(), n = rows * cols;
     bin_.resize(n);
     dil_.resize(n);
     lab_.resize(n);
-    const float* p = map_.channel_data(*ch);
-    for (std::size_t i = 0; i < n; ++i) bin_[i] = p[i] > 0.0f && !excluded(cls, i) ? 1 : 0;
+    for (std::size_t i = 0; i < n; ++i) bin_[i] = region_cell(p, cls, i) ? 1 : 0;
     dilate_disk(make_view(static_cast<const std::uint8_t*>(bin_.data()), rows, cols), make_view(dil_.data(), rows, cols),
                 cfg_.deletion_disk_radius_cells, morph_ws_);
     const std::size_t count = label_components(make_view(static_cast<const std::uint8_t*>(dil_.data()), rows, cols),
@@ -651,6 +681,8 @@ class agent {
   std::vector<std::int32_t> label_lut_;
   std::vector<std::uint8_t> deleted_, placed_, goal_, bin_, dil_;
   std::vector<std::uint8_t> put_cells_;  // mark_put_object()
+  std::vector<std::uint8_t> sighted_, sight_mask_;  // record_sighting(): cells, frame mask
+  class_id sighted_class_ = no_class;
   std::vector<std::int32_t> prev_labels_;  // labels of the frame a put was chosen on
   class_id held_class_ = no_class, put_class_ = no_class, put_receptacle_ = no_class;  // last pickup / put
   std::vector<std::size_t> hits_, seen_;   // instances_on() scratch, per instance

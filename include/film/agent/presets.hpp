@@ -51,6 +51,13 @@ struct agent_config {
   /// agent may take another instance of the class next to the receptacle (a second butter knife
   /// beside the sink, a slice left on the table), whose state did not change.
   bool repick_from_state_receptacle = false;
+  /// Not in FILM (false = FILM: a class is found only through its map channel, §2.4). The current
+  /// target's largest instance in each frame is also projected (its pixels by the agent's own depth,
+  /// camera and pose) into a sighting plane that counts as the target's region, so a target FILM's
+  /// mapping never registers — below the 5 cm obstacle band (a cloth on the floor), too few points
+  /// per cell (a small object far away) — can still be approached. Cleared when the target changes
+  /// or its region is deleted after a look-around.
+  bool target_sighting = false;
   /// Not in FILM (false = FILM, §5.2: the target is visible when the minimum planar depth over its
   /// mask is ≤ the visibility distance). true: that minimum is taken over the distances ALFRED's
   /// visibility test measures (min_capsule_distance(): from the agent's vertical axis, computed from
@@ -108,8 +115,8 @@ namespace presets {
 /// Turns on film's options that are not FILM's rules (`film_eval --planner film+`; all off in
 /// film_alfred()): the planner's `stg_window_fallback` and `turn_on_blocked_diagonal`
 /// (docs/planning.md), the automaton's `waive_centring_after_failed_side_steps` = 2 (docs/subtask.md),
-/// `visibility_capsule_distance`, `exclude_placed_from_view` and `repick_from_state_receptacle`
-/// (docs/agent.md).
+/// `visibility_capsule_distance`, `exclude_placed_from_view`, `repick_from_state_receptacle` and
+/// `target_sighting` (docs/agent.md).
 inline void enable_film_plus(agent_config& c) {
   c.planning.stg_window_fallback = true;
   c.planning.turn_on_blocked_diagonal = true;
@@ -117,6 +124,7 @@ inline void enable_film_plus(agent_config& c) {
   c.visibility_capsule_distance = true;
   c.exclude_placed_from_view = true;
   c.repick_from_state_receptacle = true;
+  c.target_sighting = true;
 }
 
 }  // namespace presets
