@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
   std::vector<double> step_weights{0.5, 0.5, 0.5, 0.5, 0.5, 0.5};
   std::vector<double> goal_step_weights(2 * film::parser_field_count, 0.0);
   int folds = 0;
-  bool nested = false;
+  bool nested = false, fit_combination = false;
   app.add_option("--train", train_path, "train_annotations.jsonl or a folder of traj_data.json files")->required();
   app.add_option("--output,-o", output, "model file to write")->required();
   app.add_option("--eval", eval_path, "optional: annotations to evaluate on after training (jsonl or folder)");
@@ -101,12 +101,24 @@ int main(int argc, char** argv) {
   app.add_option("--step-epochs", step_opt.epochs, "step model: passes over the data")->capture_default_str();
   app.add_option("--step-min-count", step_opt.min_feature_count, "step model: minimum sentences per feature")->capture_default_str();
   app.add_option("--step-l2", step_opt.l2, "step model: L2 penalty")->capture_default_str();
+  std::vector<std::size_t> char_ngrams{0, 0}, step_char_ngrams{0, 0};
+  app.add_option("--char-ngrams", char_ngrams, "goal model: character n-grams MIN MAX (0 0: off)")->expected(2)->capture_default_str();
+  app.add_option("--step-char-ngrams", step_char_ngrams, "step model: character n-grams MIN MAX (0 0: off)")
+      ->expected(2)
+      ->capture_default_str();
   app.add_option("--folds", folds, "with --alfred: K-fold cross-validation over the trajectories with steps; selects the step weights")
       ->check(CLI::Range(2, 20));
   app.add_flag("--nested", nested, "with --folds: also a nested cross-validation of the weight selection");
+  app.add_flag("--fit-combination", fit_combination,
+               "with --folds: fit the source weights by the per-field log-loss (gradient descent on the cached "
+               "out-of-fold scores, weights >= 0) instead of the coordinate ascent on the accuracy");
   app.add_option("--cv-errors", cv_errors, "with --folds: write the wrong goal+steps parses (selected weights) here");
   CLI11_PARSE(app, argc, argv);
   step_opt.seed = opt.seed;
+  opt.char_ngram_min = char_ngrams[0];
+  opt.char_ngram_max = char_ngrams[1];
+  step_opt.char_ngram_min = step_char_ngrams[0];
+  step_opt.char_ngram_max = step_char_ngrams[1];
   step_opt.tuple_prior_weight = 0;  // the goal model's prior is the one used in decoding
   try {
     if (goal_step_weights.size() != 12 && goal_step_weights.size() != 18)
@@ -255,7 +267,78 @@ int main(int argc, char** argv) {
             }
         return best;
       };
-      if (nested) {
+      // The learned combination: per field f and source s, the weight w[s][f] of the source's
+      // log-probabilities minimising the mean log-loss of the gold label in the gold type's block of
+      // log-softmax(goal + Σ_s w[s][f] · source_s) (a log-linear product of the sources, fitted on the
+      // cached out-of-fold scores; projected gradient descent from `start`, weights kept >= 0).
+      const auto fit = [&](const std::array<double, nsrc * nf>& start, const auto& use) {
+        auto w = start;
+        std::array<double, nsrc * nf> g2{};
+        std::vector<double> z;
+        for (int it = 0; it < 300; ++it) {
+          std::array<double, nsrc * nf> grad{};
+          std::size_t n = 0;
+          for (const auto& c : cache) {
+            if (!use(c)) continue;
+            ++n;
+            const auto& m = models[c.model];
+            const std::size_t block = static_cast<std::size_t>(c.gold->gold.type) * m.class_count();
+            std::size_t off = block;
+            for (std::size_t f = 0; f < nf; ++f) {
+              const auto labels = m.labels(static_cast<film::parser_field>(f));
+              const auto gold = std::find(labels.begin(), labels.end(),
+                                          film::detail::field_value(c.gold->gold, static_cast<film::parser_field>(f)));
+              const std::size_t L = labels.size();
+              if (gold != labels.end()) {
+                z.assign(L, 0.0);
+                double mx = -1e300;
+                for (std::size_t k = 0; k < L; ++k) {
+                  z[k] = c.goal[off + k];
+                  for (std::size_t src = 0; src < nsrc; ++src) z[k] += w[src * nf + f] * c.source[src][off + k];
+                  mx = std::max(mx, z[k]);
+                }
+                double sum = 0;
+                for (auto& v : z) sum += (v = std::exp(v - mx));
+                const auto gi = static_cast<std::size_t>(gold - labels.begin());
+                for (std::size_t src = 0; src < nsrc; ++src) {
+                  double e = 0;
+                  for (std::size_t k = 0; k < L; ++k) e += z[k] / sum * c.source[src][off + k];
+                  grad[src * nf + f] += e - c.source[src][off + gi];
+                }
+              }
+              off += L;
+            }
+          }
+          for (std::size_t i = 0; i < w.size(); ++i) {  // AdaGrad step 0.05, projected to >= 0
+            const double gi = grad[i] / static_cast<double>(std::max<std::size_t>(n, 1));
+            g2[i] += gi * gi;
+            if (g2[i] > 0) w[i] = std::max(0.0, w[i] - 0.05 * gi / std::sqrt(g2[i]));
+          }
+        }
+        return w;
+      };
+      if (fit_combination) {
+        // Sources with weight 0 that are not searched (each step with 12 goal-step weights) stay 0.
+        const auto fitted = [&](const auto& use) {
+          auto w = fit(weights, use);
+          for (std::size_t i = nf + goal_step_weights.size(); i < w.size(); ++i) w[i] = 0;
+          return w;
+        };
+        if (nested) {
+          film::parser_evaluation ev;
+          for (std::size_t k = 0; k < models.size(); ++k) {
+            const auto w = fitted([k](const cached& c) { return c.model != k; });
+            add(ev, cv_fast(w, [k](const cached& c) { return c.model == k; }));
+          }
+          print_evaluation("nested cross-validation goal+steps (log-loss fit on the other folds)", ev);
+        }
+        weights = fitted([](const cached&) { return true; });
+        std::printf("fitted step weights:");
+        for (const double w : weights) std::printf(" %g", w);
+        std::printf("\n");
+        print_evaluation("cross-validation goal+steps (fitted weights, re-decoded)", cv_fast(weights, [](const cached&) { return true; }));
+      }
+      if (nested && !fit_combination) {
         // Nested cross-validation: the weights selected on the other folds' annotations, scored on
         // each fold's (an estimate of the accuracy free of the selection's optimism).
         film::parser_evaluation ev;
@@ -265,7 +348,7 @@ int main(int argc, char** argv) {
         }
         print_evaluation("nested cross-validation goal+steps (weights selected on the other folds)", ev);
       }
-      weights = select(weights, [](const cached&) { return true; });
+      if (!fit_combination) weights = select(weights, [](const cached&) { return true; });
       std::printf("selected step weights:");
       for (const double w : weights) std::printf(" %g", w);
       std::printf("\n");

@@ -236,6 +236,91 @@ TEST_CASE("parser: plural nouns share the features of their singular", "[languag
   CHECK(stems[3] == "shelf");
 }
 
+TEST_CASE("parser: character n-grams equal the reference and survive the model file", "[language][parser]") {
+  // Reference: every n-gram of "<word>" for n in [lo, hi], hashed as feature_hash("c", gram).
+  const auto reference = [](const std::vector<std::string_view>& words, std::size_t lo, std::size_t hi) {
+    std::vector<std::uint64_t> out;
+    for (const auto w : words) {
+      if (film::detail::is_context_marker(w)) continue;
+      std::string padded(1, '<');
+      padded.append(w);
+      padded.push_back('>');
+      for (std::size_t s = 0; s < padded.size(); ++s)
+        for (std::size_t n = lo; n <= hi && s + n <= padded.size(); ++n)
+          out.push_back(film::detail::feature_hash("c", std::string_view(padded).substr(s, n)));
+    }
+    return out;
+  };
+  const std::uint64_t seed = film::testing::test_seed(19);
+  INFO("seed " << seed);
+  std::mt19937 gen(static_cast<std::uint32_t>(seed));
+  std::uniform_int_distribution<int> len(1, 9), letter('a', 'z'), range(1, 5);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<std::string> text(static_cast<std::size_t>(len(gen)));
+    for (auto& w : text) {
+      const int n = len(gen);
+      for (int i = 0; i < n; ++i) w.push_back(static_cast<char>(letter(gen)));
+      if (trial % 7 == 0) w = "on";  // context markers get none
+    }
+    const std::vector<std::string_view> words(text.begin(), text.end());
+    const std::size_t lo = static_cast<std::size_t>(range(gen)), hi = lo + static_cast<std::size_t>(range(gen)) - 1;
+    std::vector<std::uint64_t> fast;
+    film::detail::char_ngram_features(words, lo, hi, fast);
+    auto ref = reference(words, lo, hi);
+    std::sort(fast.begin(), fast.end());
+    std::sort(ref.begin(), ref.end());
+    CHECK(fast == ref);
+  }
+  // A misspelling unseen in training shares the n-grams of the word it misspells.
+  auto data = small_training_set();
+  for (int i = 0; i < 4; ++i) {
+    data.push_back(data[0]);
+    data.back().text = "put a ladle in the sink";
+    data.back().gold.object_target = film::alfred_class("Ladle");
+    data.back().gold.parent_target = film::alfred_class("SinkBasin");
+  }
+  film::parser_training_options opt;
+  opt.min_feature_count = 1;
+  opt.min_lexicon_count = 1;
+  opt.epochs = 5;
+  opt.char_ngram_min = 3;
+  opt.char_ngram_max = 5;
+  const auto a = film::train_parser(data, opt);
+  const std::string text = a.serialize();
+  CHECK(text.find("char_ngrams 3 5\n") != std::string::npos);
+  const auto c = film::statistical_parser::deserialize(text, "memory");
+  CHECK(c.serialize() == text);
+  film::parser_workspace ws;
+  CHECK(c.parse("put the laddle in the sink", ws).object_target == film::alfred_class("Ladle"));
+  // Format 7 with a step model (n-grams in the step model only) and goal-step weights.
+  for (auto& g : data) g.steps = {"walk to the counter", g.text};
+  film::parser_training_options step_opt = opt;
+  step_opt.tuple_prior_weight = 0;
+  auto m = film::train_parser(data, [&] {
+    auto o = opt;
+    o.char_ngram_min = o.char_ngram_max = 0;
+    return o;
+  }());
+  CHECK(m.serialize().rfind("film_statistical_parser 3\n", 0) == 0);
+  m.set_step_model(film::train_step_parser(data, step_opt), {1, 1, 1, 1, 1, 1});
+  m.set_goal_step_weights(film::goal_step_source::last_step, {0.5, 0, 0.5, 0, 0, 0});
+  const std::string text7 = m.serialize();
+  CHECK(text7.rfind("film_statistical_parser 7\n", 0) == 0);
+  const auto m7 = film::statistical_parser::deserialize(text7, "memory");
+  CHECK(m7.serialize() == text7);
+  CHECK(m7.goal_step_weights()[0][0] == 0.5f);
+  for (const auto& g : data) CHECK(m7.parse(g.text, g.steps, ws) == m.parse(g.text, g.steps, ws));
+  opt.char_ngram_min = opt.char_ngram_max = 0;  // off: no n-gram line, as before
+  CHECK(film::train_parser(data, opt).serialize().find("char_ngrams") == std::string::npos);
+  opt.char_ngram_min = 6;  // min > max
+  opt.char_ngram_max = 5;
+  CHECK_THROWS_AS(film::train_parser(data, opt), std::invalid_argument);
+  std::string bad = text;
+  bad.replace(bad.find("char_ngrams 3 5"), 15, "char_ngrams 5 3");
+  using Catch::Matchers::Contains;
+  CHECK_THROWS_WITH(film::statistical_parser::deserialize(bad, "m.txt"), Contains("m.txt line") && Contains("char_ngrams"));
+}
+
 TEST_CASE("parser: malformed model files name the source and the line", "[language][parser]") {
   const auto data = small_training_set();
   film::parser_training_options opt;

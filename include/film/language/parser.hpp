@@ -94,6 +94,10 @@ struct parser_training_options {
   /// Weight of the joint loss (log-loss of the gold tuple among all valid tuples under the decoder's
   /// scores) added to the per-field log-losses; 0 trains the fields independently.
   double joint_weight = 0.0;
+  /// Character n-gram features (detail::char_ngram_features()) of `char_ngram_min` to
+  /// `char_ngram_max` characters (≤ 8); 0 (the default) turns them off. Stored in the model.
+  std::size_t char_ngram_min = 0;
+  std::size_t char_ngram_max = 0;        ///< see char_ngram_min
 };
 
 /// Caller-owned scratch space of statistical_parser::parse() (reused: no allocation in steady state).
@@ -157,6 +161,21 @@ inline void join_steps(std::span<const std::string> steps, std::string& out) {
       out += ' ';
     }
   }
+}
+// The sorted, deduplicated hashed features of `text` (FILM's key, words, stems: ws.key, ws.words,
+// ws.stems), with character n-grams of `char_min`..`char_max` characters when char_min > 0.
+inline void text_features(std::string_view text, std::size_t char_min, std::size_t char_max, parser_workspace& ws,
+                          std::vector<std::uint64_t>& out) {
+  ws.key = film_instruction_key(text);
+  split_words(ws.key, ws.words);
+  stem_words(ws.words, ws.stem_text, ws.stems);
+  out.clear();
+  sentence_features(ws.words, out);
+  stem_features(ws.words, ws.stems, out);
+  if (char_min > 0) char_ngram_features(ws.words, char_min, char_max, out);
+  // Each feature counts once (in training and at parse time).
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
 }
 // The value of field f in a gold instruction (parent alias applied).
 [[nodiscard]] inline std::int32_t field_value(const parsed_instruction& g, parser_field f) noexcept {
@@ -369,15 +388,7 @@ class statistical_parser {
 
   // The per-field log-probabilities of `text` into `scores` (ws's other buffers are scratch).
   void score_text(std::string_view text, parser_workspace& ws, std::vector<float>& scores) const {
-    ws.key = film_instruction_key(text);
-    detail::split_words(ws.key, ws.words);
-    detail::stem_words(ws.words, ws.stem_text, ws.stems);
-    ws.features.clear();
-    detail::sentence_features(ws.words, ws.features);
-    detail::stem_features(ws.words, ws.stems, ws.features);
-    // Each feature counts once, as in training.
-    std::sort(ws.features.begin(), ws.features.end());
-    ws.features.erase(std::unique(ws.features.begin(), ws.features.end()), ws.features.end());
+    detail::text_features(text, char_ngram_[0], char_ngram_[1], ws, ws.features);
     const std::size_t g = offset_.back();
     scores.assign(g * task_type_count, 0.0f);
     accumulate(ws.features, scores.data());
@@ -417,7 +428,10 @@ class statistical_parser {
   /// order) and the step model (both in the body format of format 3); format 5 is format 4 followed by
   /// `goal_steps <12 weights>` (goal_step_weights(), last step then all steps), written when one of
   /// them is not 0; format 6 is format 4 followed by `goal_steps <18 weights>` (last step, all steps,
-  /// each step), written when an each-step weight is not 0.
+  /// each step), written when an each-step weight is not 0. Format 7 is written when the goal or the
+  /// step model has character n-grams (parser_training_options::char_ngram_min): the body format with
+  /// a `char_ngrams <min> <max>` line before `features`, then, when present, the step model as in
+  /// format 4 and `goal_steps <12 or 18 weights>` as in formats 5 and 6.
   [[nodiscard]] std::string serialize() const {
     bool goal_steps = false;
     for (const auto& ws : goal_step_weight_)
@@ -426,7 +440,9 @@ class statistical_parser {
     const auto& each = goal_step_weight_[static_cast<std::size_t>(goal_step_source::each_step)];
     const bool each_step = goal_steps && std::any_of(each.begin(), each.end(), [](float v) { return v != 0.0f; });
     const std::size_t goal_step_sources = each_step ? goal_step_source_count : goal_step_source_count - 1;
-    std::string out = each_step    ? "film_statistical_parser 6\n"
+    const bool char_ngrams = char_ngram_[0] > 0 || (step_model_ && step_model_->char_ngram_[0] > 0);
+    std::string out = char_ngrams  ? "film_statistical_parser 7\n"
+                      : each_step  ? "film_statistical_parser 6\n"
                       : goal_steps ? "film_statistical_parser 5\n"
                       : step_model_ ? "film_statistical_parser 4\n"
                                     : "film_statistical_parser 3\n";
@@ -469,6 +485,7 @@ class statistical_parser {
       }
       out += '\n';
     }
+    if (char_ngram_[0] > 0) out += "char_ngrams " + std::to_string(char_ngram_[0]) + ' ' + std::to_string(char_ngram_[1]) + '\n';
     out += "features " + std::to_string(feature_hash_.size()) + '\n';
     char buf[32];
     for (std::size_t r = 0; r < feature_hash_.size(); ++r) {
@@ -549,10 +566,12 @@ class statistical_parser {
     };
     std::vector<std::string_view> tok;
     detail::split_words(next_line(), tok);
-    if (tok.size() != 2 || tok[0] != "film_statistical_parser" || (tok[1] != "3" && tok[1] != "4" && tok[1] != "5" && tok[1] != "6"))
-      fail("expected header 'film_statistical_parser 3', '... 4', '... 5' or '... 6'");
-    const bool with_steps = tok[1] != "3", with_goal_steps = tok[1] == "5" || tok[1] == "6";
-    const std::size_t goal_step_sources = tok[1] == "6" ? goal_step_source_count : goal_step_source_count - 1;
+    if (tok.size() != 2 || tok[0] != "film_statistical_parser" || tok[1].size() != 1 || tok[1][0] < '3' || tok[1][0] > '7')
+      fail("expected header 'film_statistical_parser <3 to 7>'");
+    // Format 7: the parts present are the ones that follow (step model, goal-step weights).
+    const bool v7 = tok[1] == "7", with_char_ngrams = v7;
+    bool with_steps = tok[1] != "3", with_goal_steps = tok[1] == "5" || tok[1] == "6";
+    std::size_t goal_step_sources = tok[1] == "6" ? goal_step_source_count : goal_step_source_count - 1;
     const auto read_weights = [&](std::span<const std::string_view> t, std::span<double> w) {
       for (std::size_t f = 0; f < w.size(); ++f) {
         float v = 0;
@@ -578,6 +597,13 @@ class statistical_parser {
       }
       p.compute_offsets();
       detail::split_words(next_line(), tok);
+      if (with_char_ngrams && !tok.empty() && tok[0] == "char_ngrams") {
+        if (tok.size() != 3) fail("expected 'char_ngrams <min> <max>'");
+        p.char_ngram_ = {parse_count(tok[1], fail), parse_count(tok[2], fail)};
+        if (p.char_ngram_[0] == 0 || p.char_ngram_[0] > p.char_ngram_[1] || p.char_ngram_[1] > 8)
+          fail("char_ngrams: expected 1 <= min <= max <= 8");
+        detail::split_words(next_line(), tok);
+      }
       if (tok.size() != 2 || tok[0] != "features") fail("expected 'features <n>'");
       const std::size_t nf = parse_count(tok[1], fail);
       p.feature_hash_.reserve(nf);
@@ -672,6 +698,7 @@ class statistical_parser {
     };
     statistical_parser model;
     read_model(model);
+    if (v7) with_steps = pos < text.size();
     if (with_steps) {
       detail::split_words(next_line(), tok);
       if (tok.size() != parser_field_count + 1 || tok[0] != "steps") fail("expected 'steps <6 weights>'");
@@ -680,9 +707,11 @@ class statistical_parser {
       statistical_parser steps;
       read_model(steps);
       model.set_step_model(std::move(steps), w);
+      if (v7) with_goal_steps = pos < text.size();
     }
     if (with_goal_steps) {
       detail::split_words(next_line(), tok);
+      if (v7 && tok.size() == goal_step_source_count * parser_field_count + 1) goal_step_sources = goal_step_source_count;
       if (tok.size() != goal_step_sources * parser_field_count + 1 || tok[0] != "goal_steps")
         fail(detail::concat("expected 'goal_steps <", goal_step_sources * parser_field_count, " weights>'"));
       for (std::size_t src = 0; src < goal_step_sources; ++src) {
@@ -937,6 +966,7 @@ class statistical_parser {
   std::array<std::vector<std::uint8_t>, parser_field_count> tuples_{};  // valid tuples, one array per field
   std::array<std::size_t, task_type_count + 1> type_begin_{};            // tuples of type index t: [begin[t], begin[t+1])
   std::vector<detail::lexicon_entry> lexicon_;                           // sorted
+  std::array<std::size_t, 2> char_ngram_{};                              // character n-gram lengths, {0, 0}: none
   std::vector<float> candidate_w_;                                       // [slot][type][candidate feature]
   struct prior_options {
     double weight = 0, smoothing = 1;
@@ -967,6 +997,10 @@ inline statistical_parser train_parser(std::span<const labelled_goal> data, cons
                   "film::train_parser(): joint_weight > 0 needs type_conjoined = false");
   detail::require(options.tuple_prior_weight >= 0, "film::train_parser(): tuple_prior_weight ", options.tuple_prior_weight,
                   " must be >= 0");
+  detail::require(options.char_ngram_min <= options.char_ngram_max && options.char_ngram_max <= 8 &&
+                      (options.char_ngram_min > 0 || options.char_ngram_max == 0),
+                  "film::train_parser(): char n-grams ", options.char_ngram_min, "..", options.char_ngram_max,
+                  " must be 0..0 (off) or 1 <= min <= max <= 8");
   detail::require(options.tuple_prior_smoothing > 0, "film::train_parser(): tuple_prior_smoothing ",
                   options.tuple_prior_smoothing, " must be > 0");
   using label = statistical_parser::label;
@@ -993,6 +1027,7 @@ inline statistical_parser train_parser(std::span<const labelled_goal> data, cons
                                            ") is invalid: ", to_string(e));
   }
   p.compute_offsets();
+  p.char_ngram_ = {options.char_ngram_min, options.char_ngram_max};
   const std::size_t n_classes = p.offset_.back();
   detail::require(n_classes < 65535, "film::train_parser(): too many labels ", n_classes);
 
@@ -1002,13 +1037,7 @@ inline statistical_parser train_parser(std::span<const labelled_goal> data, cons
   {
     parser_workspace ws;
     for (std::size_t i = 0; i < data.size(); ++i) {
-      ws.key = film_instruction_key(data[i].text);
-      detail::split_words(ws.key, ws.words);
-      detail::sentence_features(ws.words, raw[i]);
-      detail::stem_words(ws.words, ws.stem_text, ws.stems);
-      detail::stem_features(ws.words, ws.stems, raw[i]);
-      std::sort(raw[i].begin(), raw[i].end());
-      raw[i].erase(std::unique(raw[i].begin(), raw[i].end()), raw[i].end());
+      detail::text_features(data[i].text, p.char_ngram_[0], p.char_ngram_[1], ws, raw[i]);
       if (options.type_conjoined) detail::conjoin(raw[i], static_cast<std::size_t>(data[i].gold.type), raw_conj[i]);
     }
   }

@@ -88,6 +88,28 @@ inline void sentence_features(const std::vector<std::string_view>& words, std::v
   out.push_back(feature_hash("b", prev, "</s>"));
 }
 
+/// Appends the hashed character n-grams (`min_n` to `max_n` characters, `min_n` ≥ 1) of every word
+/// that is not a context marker, the word wrapped in '<' and '>' ("laddle" → "<la", "lad", …,
+/// "le>"): shared by misspellings ("laddle", "ladle") and inflections. Each n-gram's hash equals
+/// feature_hash("c", gram). Allocation-free when `out` has the capacity.
+inline void char_ngram_features(const std::vector<std::string_view>& words, std::size_t min_n, std::size_t max_n,
+                                std::vector<std::uint64_t>& out) {
+  const std::uint64_t tag = fnv1a("\x1f", fnv1a("c"));
+  for (const auto w : words) {
+    if (is_context_marker(w)) continue;
+    const std::size_t len = w.size() + 2;  // with the two boundary characters
+    const auto at = [&](std::size_t i) { return i == 0 ? '<' : i == len - 1 ? '>' : w[i - 1]; };
+    for (std::size_t s = 0; s + min_n <= len; ++s) {
+      std::uint64_t h = tag;
+      for (std::size_t n = 1; n <= max_n && s + n <= len; ++n) {
+        h ^= static_cast<std::uint8_t>(at(s + n - 1));
+        h *= 1099511628211ull;
+        if (n >= min_n) out.push_back(fnv1a("\x1f", h));
+      }
+    }
+  }
+}
+
 /// The singular of an English plural noun by suffix rules ("cups" → "cup", "knives" → "knife",
 /// "shelves" → "shelf", "boxes" → "box", "potatoes" → "potato", "batteries" → "battery"); other
 /// words (shorter than 4 letters, or ending in "ss", "us", "is" or not in "s") are returned as they are.
