@@ -118,8 +118,10 @@ int main(int argc, char** argv) {
   app.add_option("--dx", opt.dx, "cell edge length");
   app.add_option("--cap", opt.max_distance, "distance cap (scikit-fmm's narrow)");
   app.add_option("--repeat", repeat, "solve R times and print the median time")->check(CLI::PositiveNumber);
-  app.add_option("--queue", queue, "heap (exact, scikit-fmm order) or untidy (O(1) buckets)")
-      ->check(CLI::IsMember({"heap", "untidy"}));
+  app.add_option("--queue", queue,
+                 "heap (exact, scikit-fmm order), untidy (O(1) buckets) or linked (the untidy queue with linked "
+                 "entries, same pop order)")
+      ->check(CLI::IsMember({"heap", "untidy", "linked"}));
   app.add_flag("--heuristic", opt.heuristic, "FMM*: order by value + weighted straight-line bound to the queries");
   app.add_option("--heuristic-weight", opt.heuristic_weight, "FMM* weight in (0, 1]");
   app.add_flag("--unblock-sources", opt.unblock_sources, "sources on blocked cells become traversable (FILM)");
@@ -169,8 +171,9 @@ int main(int argc, char** argv) {
       queries = load_cells(query_path);
       pb.queries = queries;
     }
-    return queue == "heap" ? run<film::binary_heap_queue>(pb, opt, rows, cols, repeat, out_path, no_field)
-                           : run<film::untidy_queue>(pb, opt, rows, cols, repeat, out_path, no_field);
+    if (queue == "heap") return run<film::binary_heap_queue>(pb, opt, rows, cols, repeat, out_path, no_field);
+    if (queue == "linked") return run<film::untidy_linked_queue>(pb, opt, rows, cols, repeat, out_path, no_field);
+    return run<film::untidy_queue>(pb, opt, rows, cols, repeat, out_path, no_field);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "film_fmm: error: %s\n", e.what());
     return 2;

@@ -1,7 +1,9 @@
 #include <film/fmm/fast_marching.hpp>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <random>
 #include <vector>
@@ -117,6 +119,36 @@ TEST_CASE("fast_marching: untidy queue reaches the same cells, with a small orde
   // Order 1: a cell freezes at most one bucket (1/32 cell) early; the error stays below that.
   WARN("untidy queue, order 1: worst absolute difference to the exact order " << worst1 << " cells");
   REQUIRE(worst1 < 1.0 / 32);
+}
+
+TEST_CASE("fast_marching: the array and the linked untidy queues give bit-identical fields", "[fmm]") {
+  // Same pop order (lowest bucket, LIFO inside it), so every value and count must agree: fast path
+  // (textbook rule), generic loop (scikit-fmm rule), early exit with FMM*, cap.
+  const auto seed = film::testing::test_seed(13);
+  INFO("seed " << seed);
+  std::mt19937 g(static_cast<std::mt19937::result_type>(seed));
+  for (int trial = 0; trial < 24; ++trial) {
+    const grid gr = random_grid(g, 30 + trial, 40, (trial % 3) * 0.15, 1 + trial % 4);
+    std::vector<film::cell> qs{{gr.rows / 2, gr.cols / 2}, {gr.rows - 1, gr.cols - 1}};
+    for (int order : {1, 2})
+      for (int mode = 0; mode < 4; ++mode) {
+        film::fmm_options opt;
+        opt.order = order;
+        opt.skfmm_rule = mode == 1;
+        if (mode == 2) opt.heuristic = true;
+        if (mode == 3) opt.max_distance = 12.0;
+        const std::vector<film::cell> none;
+        const auto& q = mode == 2 ? qs : none;
+        film::fmm_result ra, rb;
+        const auto a = solve<film::untidy_queue>(gr, opt, &ra, q);
+        const auto b = solve<film::untidy_linked_queue>(gr, opt, &rb, q);
+        INFO("trial " << trial << " order " << order << " mode " << mode);
+        REQUIRE(ra.frozen == rb.frozen);
+        REQUIRE(ra.status == rb.status);
+        for (std::size_t i = 0; i < a.size(); ++i)
+          REQUIRE(std::bit_cast<std::uint64_t>(a[i]) == std::bit_cast<std::uint64_t>(b[i]));
+      }
+  }
 }
 
 TEST_CASE("fast_marching: untidy queue is as accurate as the exact order against the true distance", "[fmm]") {

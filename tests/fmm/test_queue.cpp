@@ -20,6 +20,41 @@ struct model_cell {
   std::uint64_t seq = 0;     // when the cell entered that bucket
 };
 
+// The model's bucket of `key` (current bucket `current`, `inv_width` buckets per key unit): keys
+// below the current bucket go into it, keys beyond the ring into its last bucket.
+template <class Queue>
+std::uint64_t model_bucket(double key, std::uint64_t current, double inv_width) {
+  const double b = std::floor(key * inv_width);
+  const std::uint64_t last = current + Queue::ring_size - 2;
+  if (b < static_cast<double>(current)) return current;
+  if (!(b < static_cast<double>(last))) return last;
+  return static_cast<std::uint64_t>(b);
+}
+
+// The cell the model pops: lowest bucket, the newest arrival inside it.
+std::size_t model_pop(const std::vector<model_cell>& m) {
+  std::size_t want = m.size();
+  for (std::size_t i = 0; i < m.size(); ++i)
+    if (m[i].queued && (want == m.size() || m[i].bucket < m[want].bucket ||
+                        (m[i].bucket == m[want].bucket && m[i].seq > m[want].seq)))
+      want = i;
+  return want;
+}
+
+// Pops q and checks it against the model (cell and key); the model's cell leaves the queue and
+// `current` moves to its bucket. Returns the popped cell.
+template <class Queue>
+std::size_t pop_and_check(Queue& q, std::vector<model_cell>& m, std::uint64_t& current, double inv_width) {
+  const std::size_t want = model_pop(m);
+  double key = -1.0;
+  const std::uint32_t got = q.pop(key);
+  REQUIRE(got == want);
+  current = m[want].bucket;
+  REQUIRE(key == static_cast<double>(current) / inv_width);
+  m[want].queued = false;
+  return want;
+}
+
 }  // namespace
 
 TEST_CASE("untidy queue: pops follow bucket order, LIFO within a bucket, through pool compaction", "[fmm]") {
@@ -38,13 +73,7 @@ TEST_CASE("untidy queue: pops follow bucket order, LIFO within a bucket, through
     std::vector<model_cell> m(cells);
     std::uint64_t current = 0, seq = 0;
     std::size_t queued = 0, pops = 0, moves = 0;
-    const auto bucket_of = [&](double key) {
-      const double b = std::floor(key * inv_width);
-      const std::uint64_t last = current + queue::ring_size - 2;
-      if (b < static_cast<double>(current)) return current;
-      if (!(b < static_cast<double>(last))) return last;
-      return static_cast<std::uint64_t>(b);
-    };
+    const auto bucket_of = [&](double key) { return model_bucket<queue>(key, current, inv_width); };
     std::uniform_real_distribution<double> ahead(0.0, 3.5 * step), frac(0.0, 1.0);
     std::uniform_int_distribution<std::size_t> pick(0, cells - 1);
     for (int op = 0; op < 20000; ++op) {
@@ -68,17 +97,7 @@ TEST_CASE("untidy queue: pops follow bucket order, LIFO within a bucket, through
           ++moves;
         }
       } else if (kind == 9 && queued > 0) {  // pop
-        std::size_t want = cells;
-        for (std::size_t i = 0; i < cells; ++i)
-          if (m[i].queued && (want == cells || m[i].bucket < m[want].bucket ||
-                              (m[i].bucket == m[want].bucket && m[i].seq > m[want].seq)))
-            want = i;
-        double key = -1.0;
-        const std::uint32_t got = q.pop(key);
-        REQUIRE(got == want);
-        current = m[want].bucket;
-        REQUIRE(key == static_cast<double>(current) / inv_width);
-        m[want].queued = false;
+        pop_and_check(q, m, current, inv_width);
         --queued;
         ++pops;
       }
@@ -88,4 +107,76 @@ TEST_CASE("untidy queue: pops follow bucket order, LIFO within a bucket, through
     CHECK(pops > 1000);
     CHECK(moves > 10 * (cells + cells / 4 + queue::ring_size));  // far more entries than the pool holds
   }
+}
+
+TEST_CASE("untidy array queue: same pop order as the model, stale entries found by state, through compaction",
+          "[fmm]") {
+  using queue = film::basic_untidy_array_queue<32>;
+  const auto seed = film::testing::test_seed(4243);
+  INFO("seed " << seed);
+  std::mt19937 g(static_cast<std::mt19937::result_type>(seed));
+  // Many key changes per cell before it is popped: stale entries fill the block pool
+  // (2 · ring size + 1.25 · cells / 15 blocks of 15 entries), so compaction runs.
+  constexpr std::size_t cells = 2000;
+  constexpr double step = 1.0;
+  constexpr double inv_width = 32.0 / step;
+  constexpr std::uint8_t far = 0, narrow = 1, done = 2;
+  queue q;
+  std::size_t total_pops = 0;
+  for (int round = 0; round < 3; ++round) {  // reuse: reset with entries left queued
+    std::vector<std::uint8_t> state(cells, far);
+    q.reset(cells, step, state.data(), done);
+    std::vector<model_cell> m(cells);
+    std::vector<double> key_of(cells, 0.0);
+    std::uint64_t current = 0, seq = 0;
+    std::size_t queued = 0, pops = 0, moves = 0;
+    std::vector<std::size_t> band;  // the queued cells, to pick lowered keys from
+    const auto bucket_of = [&](double key) { return model_bucket<queue>(key, current, inv_width); };
+    std::uniform_real_distribution<double> ahead(0.0, 3.5 * step), frac(0.0, 1.0);
+    std::uniform_int_distribution<std::size_t> pick(0, cells - 1);
+    for (int op = 0; op < 60000; ++op) {
+      const double now = static_cast<double>(current) / inv_width;
+      const int kind = static_cast<int>(g() % 40);
+      std::size_t c = pick(g);
+      if (kind < 2 && state[c] == far) {  // push (once per cell)
+        const double key = now + ahead(g);
+        q.push(static_cast<std::uint32_t>(c), key);
+        state[c] = narrow;
+        key_of[c] = key;
+        m[c] = {true, bucket_of(key), ++seq};
+        ++queued;
+        band.push_back(c);
+      } else if (kind < 39 && !band.empty()) {  // lower the key of a queued cell
+        std::uniform_int_distribution<std::size_t> in_band(0, band.size() - 1);
+        const std::size_t bi = in_band(g);
+        c = band[bi];
+        if (state[c] != narrow) {  // popped since: drop it from the list
+          band[bi] = band.back();
+          band.pop_back();
+          continue;
+        }
+        const double top = static_cast<double>(m[c].bucket + 1) / inv_width;
+        double key = frac(g) < 0.7 ? (static_cast<double>(m[c].bucket) - 0.5) / inv_width : now + (top - now) * frac(g);
+        key = std::max(0.0, std::min(key, key_of[c]));
+        q.lower(static_cast<std::uint32_t>(c), key_of[c], key);
+        key_of[c] = key;
+        const std::uint64_t b = bucket_of(key);
+        if (b < m[c].bucket) {
+          m[c] = {true, b, ++seq};
+          ++moves;
+        }
+      } else if (kind == 39 && queued > 0) {  // pop
+        state[pop_and_check(q, m, current, inv_width)] = done;  // the caller's side of the contract
+        --queued;
+        ++pops;
+      }
+      REQUIRE(q.size() == queued);
+      REQUIRE(q.empty() == (queued == 0));
+    }
+    CHECK(pops > 1000);
+    CHECK(moves > 5 * cells);
+    total_pops += pops;
+  }
+  CHECK(q.compactions() > 0);  // the pool filled with stale entries and was compacted
+  WARN("array queue model test: " << total_pops << " pops, " << q.compactions() << " compactions");
 }

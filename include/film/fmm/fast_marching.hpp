@@ -182,6 +182,15 @@ struct fmm_marcher {
     return v + h_scale * std::sqrt(static_cast<double>(dr * dr + dc * dc));
   }
 
+  /// The queued cell n's value becomes `dn` (before `dist_[n]` is overwritten): any key change for
+  /// the exact queue, a lowered key (from the old value's key) for the untidy ones.
+  void set_key(std::size_t n, double dn) noexcept {
+    if constexpr (Queue::exact)
+      ws.queue_.update(static_cast<std::uint32_t>(n), key(dn, n));
+    else
+      ws.queue_.lower(static_cast<std::uint32_t>(n), key(ws.dist_[n], n), key(dn, n));
+  }
+
   /// Updates (or reaches) the non-frozen neighbour `n`.
   void relax(std::size_t n) noexcept {
     std::uint8_t& sn = ws.state_[n];
@@ -190,7 +199,7 @@ struct fmm_marcher {
       // The untidy queue may freeze a cell slightly above a queued neighbour; recomputing from it
       // must not raise that neighbour, so non-exact queues only ever lower a tentative value.
       if (dn != 0.0 && (Queue::exact || std::fabs(dn) < std::fabs(ws.dist_[n]))) {
-        ws.queue_.update(static_cast<std::uint32_t>(n), key(dn, n));
+        set_key(n, dn);
         ws.dist_[n] = dn;
       }
     } else if (sn == fmm_far) {
@@ -250,7 +259,7 @@ struct fmm_marcher {
             if (ws.state_[n2] == fmm_narrow) {
               const double d2 = update(n2);
               if (d2 != 0.0 && (Queue::exact || std::fabs(d2) < std::fabs(ws.dist_[n2]))) {
-                q.update(static_cast<std::uint32_t>(n2), key(d2, n2));
+                set_key(n2, d2);
                 ws.dist_[n2] = d2;
               }
             }
@@ -418,20 +427,31 @@ struct fmm_core {
         return v2 <= vp ? (4.0 * vp - v2) * (1.0 / 3.0) + h * (2.0 / 3.0) : vp + h;
       }
     };
+    // FMM*'s term of the key (the weighted straight-line bound to the queries' bounding box).
+    const auto bound = [&](std::int64_t r, std::int64_t c) noexcept {
+      const std::int64_t dr = r < m.q_rmin ? m.q_rmin - r : (r > m.q_rmax ? r - m.q_rmax : 0);
+      const std::int64_t dc = c < m.q_cmin ? m.q_cmin - c : (c > m.q_cmax ? c - m.q_cmax : 0);
+      return m.h_scale * std::sqrt(static_cast<double>(dr * dr + dc * dc));
+    };
     const auto key = [&](double v, std::int64_t r, std::int64_t c) noexcept {
       if constexpr (!heuristic) {
         (void)r, (void)c;
         return v;
       } else {
-        const std::int64_t dr = r < m.q_rmin ? m.q_rmin - r : (r > m.q_rmax ? r - m.q_rmax : 0);
-        const std::int64_t dc = c < m.q_cmin ? m.q_cmin - c : (c > m.q_cmax ? c - m.q_cmax : 0);
-        return v + m.h_scale * std::sqrt(static_cast<double>(dr * dr + dc * dc));
+        return v + bound(r, c);
       }
     };
     const auto lower = [&](std::ptrdiff_t n, double dn, std::int64_t r, std::int64_t c) noexcept {
-      if (dn < d[n]) {  // the untidy queue never raises a tentative value (see `relax`)
+      const double old = d[n];
+      if (dn < old) {  // the untidy queue never raises a tentative value (see `relax`)
         d[n] = dn;
-        q.update(static_cast<std::uint32_t>(n), key(dn, r, c));
+        if constexpr (!heuristic) {
+          (void)r, (void)c;
+          q.lower(static_cast<std::uint32_t>(n), old, dn);
+        } else {
+          const double b = bound(r, c);
+          q.lower(static_cast<std::uint32_t>(n), old + b, dn + b);
+        }
       }
     };
     while (!q.empty()) {
@@ -580,7 +600,11 @@ static fmm_result run(const fmm_problem& pb, const fmm_options& opt, fmm_workspa
     res.status = fmm_status::no_source;
   } else {
     // Initial narrow band, in index order like scikit-fmm (the order does not change the values).
-    ws.queue_.reset(ws.state_.size(), (opt.dx / min_speed) * (opt.heuristic ? 2.0 : 1.0));
+    const double key_step = (opt.dx / min_speed) * (opt.heuristic ? 2.0 : 1.0);
+    if constexpr (requires { ws.queue_.reset(std::size_t{}, 1.0, st, fmm_frozen); })
+      ws.queue_.reset(ws.state_.size(), key_step, st, fmm_frozen);  // pops skip frozen cells
+    else
+      ws.queue_.reset(ws.state_.size(), key_step);
     const std::ptrdiff_t offs4[4] = {-static_cast<std::ptrdiff_t>(stride), static_cast<std::ptrdiff_t>(stride), -1, 1};
     const auto seed_band = [&](std::size_t p) {
       if (st[p] != fmm_far) return;

@@ -3,12 +3,15 @@
 ///
 /// A queue policy holds the narrow band: cells (`std::uint32_t` indices into the solver's padded
 /// grid) keyed by a non-negative `double`. The solver needs
-/// `reset(cells, key_step)`, `push(cell, key)`, `update(cell, key)` (set the key of a queued cell,
-/// up or down, as scikit-fmm's `heap::set` does), `pop(key&) -> cell`, `empty()`, and, when
-/// `exact` is true, `top_key()`. Both policies allocate only when `reset` is given more cells than
+/// `reset(cells, key_step)`, `push(cell, key)`, `pop(key&) -> cell`, `empty()`, and, when `exact`
+/// is true, `update(cell, key)` (set the key of a queued cell, up or down, as scikit-fmm's
+/// `heap::set` does) and `top_key()`; when it is false, `lower(cell, old_key, new_key)` (keys only
+/// go down). A queue that has `reset(cells, key_step, state, done)` is given the solver's cell
+/// states and skips cells that are `done` (final) when popping. Both policies allocate only when `reset` is given more cells than
 /// ever before, so a reused workspace allocates nothing in steady state.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -110,6 +113,37 @@ class binary_heap_queue {
   std::vector<std::uint32_t> pos_;
 };
 
+namespace detail {
+/// `push`, `lower` and `pop` as member functions of a queue with a register cursor
+/// (`Derived::cursor()` / `commit()`): each takes the cursor, calls it and commits. Internal.
+template <class Derived>
+struct ring_queue_members {
+  /// Queues `cell` with `key` (>= 0); see the queue's `ring::push`.
+  void push(std::uint32_t cell, double key) noexcept {
+    auto& q = static_cast<Derived&>(*this);
+    auto r = q.cursor();
+    r.push(cell, key);
+    q.commit(r);
+  }
+  /// Lowers the queued `cell`'s key from `old_key` (its last key) to `new_key`; see `ring::lower`.
+  void lower(std::uint32_t cell, double old_key, double new_key) noexcept {
+    auto& q = static_cast<Derived&>(*this);
+    auto r = q.cursor();
+    r.lower(cell, old_key, new_key);
+    q.commit(r);
+  }
+  /// Removes some cell of the lowest non-empty bucket; `key` gets the bucket's lower edge.
+  /// @pre the queue is not empty.
+  std::uint32_t pop(double& key) noexcept {
+    auto& q = static_cast<Derived&>(*this);
+    auto r = q.cursor();
+    const std::uint32_t c = r.pop(key);
+    q.commit(r);
+    return c;
+  }
+};
+}  // namespace detail
+
 /// The untidy priority queue of Yatziv, Bartesaghi and Sapiro (2006, "O(N) implementation of the
 /// fast marching algorithm", J. Comput. Phys. 212): a circular array of buckets of width
 /// `key_step / BucketsPerStep`, each a singly linked LIFO list of entries with lazy deletion.
@@ -131,7 +165,7 @@ class binary_heap_queue {
 /// @tparam BucketsPerStep buckets per key step (the largest key increase of one freeze, e.g. one
 ///   cell edge divided by the slowest speed). Larger is more exact and scans more empty buckets.
 template <std::size_t BucketsPerStep = 32>
-class basic_untidy_queue {
+class basic_untidy_queue : public detail::ring_queue_members<basic_untidy_queue<BucketsPerStep>> {
   static_assert(BucketsPerStep >= 1, "film::basic_untidy_queue: BucketsPerStep must be >= 1");
 
  public:
@@ -218,6 +252,8 @@ class basic_untidy_queue {
       const auto s = static_cast<std::uint16_t>(bucket_of(key) & mask);
       if (slot[cell] != s) add(cell, s);
     }
+    /// `update(cell, new_key)` (the old key is not needed here; the signature is the array queue's).
+    void lower(std::uint32_t cell, double /*old_key*/, double new_key) noexcept { update(cell, new_key); }
     /// Removes a cell of the lowest non-empty bucket (skipping stale entries); `key` gets the
     /// bucket's lower edge. @pre !empty().
     std::uint32_t pop(double& key) noexcept {
@@ -300,25 +336,11 @@ class basic_untidy_queue {
   /// Number of queued cells.
   [[nodiscard]] std::size_t size() const noexcept { return size_; }
 
-  /// Queues `cell` (not already queued) with `key` (>= 0).
-  void push(std::uint32_t cell, double key) noexcept {
-    ring r = cursor();
-    r.push(cell, key);
-    commit(r);
-  }
   /// Moves the queued `cell` to the bucket of `key`.
   void update(std::uint32_t cell, double key) noexcept {
     ring r = cursor();
     r.update(cell, key);
     commit(r);
-  }
-  /// Removes some cell of the lowest non-empty bucket; `key` gets the bucket's lower edge.
-  /// @pre !empty().
-  std::uint32_t pop(double& key) noexcept {
-    ring r = cursor();
-    const std::uint32_t c = r.pop(key);
-    commit(r);
-    return c;
   }
 
  private:
@@ -334,7 +356,272 @@ class basic_untidy_queue {
   std::uint32_t capacity_ = 0;
 };
 
-/// The default untidy queue: 32 buckets per key step.
-using untidy_queue = basic_untidy_queue<32>;
+/// The untidy queue of `basic_untidy_queue` with cheaper buckets: each bucket is a stack of 4-byte
+/// cell indices stored in 64-byte blocks (15 cells and a link to the next older block), so a push
+/// is one store and a pop one load; there is no per-cell slot, no entry node and no entry free
+/// list. Stale entries are detected by the solver's cell states: the queue reads a state array
+/// given to `reset` and drops a popped entry whose cell is already `done` (final).
+///
+/// Contract (what the fast-marching solver does): a cell is pushed at most once between two
+/// `reset`s, and after `pop` returns it the caller marks it `done` before the next `pop` (or
+/// stops using the queue until `reset`); keys are only lowered, through `lower(cell, old_key,
+/// new_key)` with the key the cell was last given. `lower` adds an entry only when the bucket
+/// changes, so a cell's entries lie in strictly decreasing buckets and its newest entry is the
+/// first to come out; the older ones then find it `done`. Pop order is therefore the same as
+/// `basic_untidy_queue`'s (lowest bucket, LIFO inside it; tests/fmm/test_queue.cpp checks it
+/// against a model), and the solver's values are bit-identical.
+///
+/// Storage: `2 · ring size + (cells + cells / 4) / 15` blocks (about 5.3 bytes per cell, against
+/// 10 for `basic_untidy_queue`) plus a 1-bit-per-cell mark used only by compaction: when no block
+/// is free, every bucket is compacted in place (entries of `done` cells and older entries of queued
+/// cells dropped, order kept), which leaves at most one entry per queued cell. So the storage
+/// never grows after the first `reset` at this size and a reused queue allocates nothing.
+/// A key more than `span_steps` key steps above the current bucket is clamped into the ring's last
+/// bucket, as in `basic_untidy_queue`; the cell may then come out of the bucket it was first
+/// clamped to (the solver's keys never go that far: one freeze raises a key by at most one step).
+/// @tparam BucketsPerStep buckets per key step, as in `basic_untidy_queue`.
+template <std::size_t BucketsPerStep = 32>
+class basic_untidy_array_queue : public detail::ring_queue_members<basic_untidy_array_queue<BucketsPerStep>> {
+  static_assert(BucketsPerStep >= 1, "film::basic_untidy_array_queue: BucketsPerStep must be >= 1");
+
+ public:
+  /// False: cells of one bucket come out in arbitrary order (`top_key()` is not provided).
+  static constexpr bool exact = false;
+  /// The ring spans this many key steps ahead of the current bucket.
+  static constexpr std::size_t span_steps = 4;
+  /// Number of buckets in the ring (a power of two; one slot stays free behind the current one).
+  static constexpr std::size_t ring_size = basic_untidy_queue<BucketsPerStep>::ring_size;
+  /// Entries per block: the first of the block's 16 words links to the next older block.
+  static constexpr std::uint32_t block_cells = 15;
+  /// "No block" in the links and the free list.
+  static constexpr std::uint32_t nil = std::numeric_limits<std::uint32_t>::max();
+
+  /// Empties the queue for cell indices `< cells`; bucket width = `key_step / BucketsPerStep`.
+  /// `state` (indexed by cell) is read by `pop`, which drops entries of cells whose state is
+  /// `done`; it must stay valid while the queue is used (`state` may be null if nothing is
+  /// pushed before the next `reset`). Allocates only when `cells` exceeds every earlier call,
+  /// otherwise O(ring size). @pre key_step > 0 and finite.
+  void reset(std::size_t cells, double key_step, const std::uint8_t* state, std::uint8_t done) {
+    if (cells_ < cells) {
+      cells_ = cells;
+      const std::size_t blocks = 2 * ring_size + (cells + cells / 4) / block_cells + 1;
+      FILM_ASSERT(blocks * 16 < nil, "film::basic_untidy_array_queue::reset(): too many cells");
+      capacity_ = static_cast<std::uint32_t>(blocks);
+      pool_.assign(blocks * 16, 0);
+      mark_.assign((cells + 63) / 64, 0);
+    }
+    for (std::size_t s = 0; s < ring_size; ++s) {
+      top_[s] = static_cast<std::uint32_t>(16 * s + 1);
+      pool_[16 * s] = nil;  // the home block of bucket s is block s; it links to nothing
+    }
+    free_ = nil;
+    used_ = static_cast<std::uint32_t>(ring_size);
+    inv_width_ = static_cast<double>(BucketsPerStep) / key_step;
+    width_ = key_step / static_cast<double>(BucketsPerStep);
+    current_ = 0;
+    size_ = 0;
+    state_ = state;
+    done_ = done;
+  }
+  /// `reset(cells, key_step, nullptr, 0)`: sizes the storage (nothing may be pushed until the
+  /// next `reset` with a state array).
+  void reset(std::size_t cells, double key_step) { reset(cells, key_step, nullptr, 0); }
+
+  /// The queue's state as raw pointers and scalars, for a marching loop that keeps it in
+  /// registers (see `basic_untidy_queue::ring`).
+  struct ring {
+    std::uint32_t* top;  // per bucket: position after its newest entry in `pool`
+    std::uint32_t* pool;
+    const std::uint8_t* state;
+    basic_untidy_array_queue* queue;  // the block allocator (rare paths, in memory)
+    std::int64_t current;
+    std::size_t size;
+    double inv_width;
+    double width;
+    double limit;  // static_cast<double>(last_bucket())
+    std::uint8_t done;
+
+    static constexpr std::int64_t mask = ring_size - 1;
+
+    [[nodiscard]] std::int64_t last_bucket() const noexcept { return current + mask - 1; }
+    [[nodiscard]] bool empty() const noexcept { return size == 0; }
+    /// Queues `cell` (never queued since `reset`) with `key`.
+    [[gnu::always_inline]] void push(std::uint32_t cell, double key) noexcept {
+      add(cell, static_cast<std::size_t>(bucket_of(key) & mask));
+      ++size;
+    }
+    /// The queued `cell`'s key goes from `old_key` (the key it was last given) down to
+    /// `new_key`: a new entry when the bucket is lower (the old entry goes stale).
+    [[gnu::always_inline]] void lower(std::uint32_t cell, double old_key, double new_key) noexcept {
+      const std::int64_t b = bucket_of(new_key);
+      if (b < bucket_of(old_key)) add(cell, static_cast<std::size_t>(b & mask));
+    }
+    /// Removes a cell of the lowest non-empty bucket (skipping entries of `done` cells); `key`
+    /// gets the bucket's lower edge. @pre !empty().
+    [[gnu::always_inline]] std::uint32_t pop(double& key) noexcept {
+      for (;;) {
+        auto s = static_cast<std::size_t>(current & mask);
+        while (top[s] == 16 * s + 1) {
+          s = static_cast<std::size_t>(++current & mask);
+          limit = static_cast<double>(last_bucket());
+        }
+        std::uint32_t t = top[s];
+        if ((t & 15) == 1) t = queue->drop_block(t);  // the head block is empty, not the home block
+        --t;
+        top[s] = t;
+        const std::uint32_t cell = pool[t];
+        if (state[cell] != done) {
+          --size;
+          key = static_cast<double>(current) * width;
+          return cell;
+        }
+      }
+    }
+    [[gnu::always_inline]] std::int64_t bucket_of(double key) const noexcept {
+      const double q = key * inv_width;
+      if (!(q < limit)) return last_bucket();
+      const auto b = static_cast<std::int64_t>(q);  // q >= 0: truncation = floor
+      return b < current ? current : b;
+    }
+    [[gnu::always_inline]] void add(std::uint32_t cell, std::size_t s) noexcept {
+      std::uint32_t t = top[s];
+      if ((t & 15) == 0) t = queue->new_block(s, t, current);  // the head block is full
+      pool[t] = cell;
+      top[s] = t + 1;
+    }
+  };
+  /// The queue's state for a marching loop; valid until the next `reset` or member call.
+  [[nodiscard]] ring cursor() noexcept {
+    ring r{top_.data(), pool_.data(), state_, this, current_, size_, inv_width_, width_, 0.0, done_};
+    r.limit = static_cast<double>(r.last_bucket());
+    return r;
+  }
+  /// Takes back the state of a cursor obtained from `cursor()`.
+  void commit(const ring& r) noexcept {
+    current_ = r.current;
+    size_ = r.size;
+  }
+
+  /// True when no cell is queued.
+  [[nodiscard]] bool empty() const noexcept { return size_ == 0; }
+  /// Number of queued cells.
+  [[nodiscard]] std::size_t size() const noexcept { return size_; }
+
+  /// Number of compactions since construction (for tests and measurements).
+  [[nodiscard]] std::size_t compactions() const noexcept { return compactions_; }
+  // push, lower, pop: detail::ring_queue_members (pop skips cells whose state is `done`).
+
+ private:
+  /// Frees the empty head block that ends at t (the bucket goes on in the next older block);
+  /// returns the position after that block's last entry.
+  std::uint32_t drop_block(std::uint32_t t) noexcept {
+    const std::uint32_t b = t >> 4;
+    const std::uint32_t older = pool_[16 * b];
+    pool_[16 * b] = free_;
+    free_ = b;
+    return 16 * older + 16;
+  }
+  /// A fresh head block for bucket s, whose full head block ends at t; returns its first entry
+  /// (or, after a compaction, the position after the bucket's newest entry).
+  [[gnu::noinline]] std::uint32_t new_block(std::size_t s, std::uint32_t t, std::int64_t current) noexcept {
+    if (free_ == nil && used_ == capacity_) {
+      compact(current);
+      t = top_[s];
+      if ((t & 15) != 0) return t;  // room in the compacted head block
+      FILM_ASSERT(free_ != nil || used_ < capacity_, "film::basic_untidy_array_queue: no block after compaction");
+    }
+    std::uint32_t b = free_;
+    if (b != nil)
+      free_ = pool_[16 * b];
+    else
+      b = used_++;
+    pool_[16 * b] = (t - 1) >> 4;
+    return 16 * b + 1;
+  }
+  /// Keeps, per queued cell, only its entry in the lowest bucket (each bucket in place, in
+  /// order); frees the blocks left empty.
+  [[gnu::cold]] void compact(std::int64_t current) noexcept {
+    constexpr auto mask = static_cast<std::int64_t>(ring_size - 1);
+    std::uint32_t* pool = pool_.data();
+    for (std::int64_t i = 0; i < mask; ++i) {  // buckets from the lowest
+      const auto s = static_cast<std::size_t>((current + i) & mask);
+      const auto home = static_cast<std::uint32_t>(s);
+      const std::uint32_t head_end = top_[s];
+      if (head_end == 16 * home + 1) continue;
+      const std::uint32_t head = (head_end - 1) >> 4;
+      // Reverse the links (home -> ... -> head), so the entries can be read oldest first.
+      std::uint32_t prev = nil;
+      for (std::uint32_t b = head;;) {
+        const std::uint32_t older = pool[16 * b];
+        pool[16 * b] = prev;
+        if (b == home) break;
+        prev = b;
+        b = older;
+      }
+      // Keep the entries of queued cells not seen in a lower bucket, packed from the home
+      // block's first entry; the writer never passes the reader.
+      std::uint32_t w = 16 * home + 1, wb = home;
+      for (std::uint32_t b = home;;) {
+        const std::uint32_t end = b == head ? head_end : 16 * b + 16;
+        for (std::uint32_t r = 16 * b + 1; r < end; ++r) {
+          const std::uint32_t cell = pool[r];
+          std::uint64_t& word = mark_[cell >> 6];
+          const std::uint64_t bit = std::uint64_t{1} << (cell & 63);
+          if (state_[cell] == done_ || (word & bit) != 0) continue;
+          word |= bit;
+          if ((w & 15) == 0) {
+            wb = pool[16 * wb];  // forward link, still intact
+            w = 16 * wb + 1;
+          }
+          pool[w++] = cell;
+        }
+        if (b == head) break;
+        b = pool[16 * b];
+      }
+      // Free the blocks after wb; restore the links head -> ... -> home on the rest.
+      for (std::uint32_t b = pool[16 * wb]; b != nil;) {
+        const std::uint32_t next = pool[16 * b];
+        pool[16 * b] = free_;
+        free_ = b;
+        b = next;
+      }
+      prev = nil;
+      for (std::uint32_t b = home;;) {
+        const std::uint32_t next = pool[16 * b];
+        pool[16 * b] = prev;
+        if (b == wb) break;
+        prev = b;
+        b = next;
+      }
+      top_[s] = w;
+    }
+    std::fill(mark_.begin(), mark_.end(), std::uint64_t{0});
+    ++compactions_;
+  }
+
+  std::array<std::uint32_t, ring_size> top_{};
+  std::vector<std::uint32_t> pool_;
+  std::vector<std::uint64_t> mark_;
+  std::size_t compactions_ = 0;
+  const std::uint8_t* state_ = nullptr;
+  double inv_width_ = 1.0;
+  double width_ = 1.0;
+  std::int64_t current_ = 0;
+  std::size_t size_ = 0;
+  std::size_t cells_ = 0;
+  std::uint32_t free_ = nil;
+  std::uint32_t used_ = 0;
+  std::uint32_t capacity_ = 0;
+  std::uint8_t done_ = 0;
+};
+
+/// The untidy array queue with 32 buckets per key step.
+using untidy_array_queue = basic_untidy_array_queue<32>;
+
+/// The untidy queue with linked entries and per-cell slots: 32 buckets per key step.
+using untidy_linked_queue = basic_untidy_queue<32>;
+/// The default untidy queue: 32 buckets per key step, array buckets (same pop order as
+/// `untidy_linked_queue`).
+using untidy_queue = basic_untidy_array_queue<32>;
 
 FILM_END_NAMESPACE
