@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
   CLI::App app{"film_fmm: fast marching (Sethian 1996) on a 2-D grid; scikit-fmm-compatible by default"};
   std::string mask_path, speed_path, sources_path, phi_path, query_path, out_path, queue = "heap";
   film::fmm_options opt;
-  int repeat = 1;
+  int repeat = 1, buckets = 64;
   bool textbook = false, no_field = false;
   app.add_option("--mask", mask_path, "H×W uint8/bool traversable mask (1 = traversable)");
   app.add_option("--speed", speed_path, "H×W float64/float32 speed (> 0; 0 = blocked): travel time");
@@ -122,6 +122,8 @@ int main(int argc, char** argv) {
                  "heap (exact, scikit-fmm order), untidy (O(1) buckets) or linked (the untidy queue with linked "
                  "entries, same pop order)")
       ->check(CLI::IsMember({"heap", "untidy", "linked"}));
+  app.add_option("--buckets", buckets, "buckets per key step of the untidy queue (8, 16, 32, 64 = the default)")
+      ->check(CLI::IsMember({8, 16, 32, 64}));
   app.add_flag("--heuristic", opt.heuristic, "FMM*: order by value + weighted straight-line bound to the queries");
   app.add_option("--heuristic-weight", opt.heuristic_weight, "FMM* weight in (0, 1]");
   app.add_flag("--unblock-sources", opt.unblock_sources, "sources on blocked cells become traversable (FILM)");
@@ -173,7 +175,12 @@ int main(int argc, char** argv) {
     }
     if (queue == "heap") return run<film::binary_heap_queue>(pb, opt, rows, cols, repeat, out_path, no_field);
     if (queue == "linked") return run<film::untidy_linked_queue>(pb, opt, rows, cols, repeat, out_path, no_field);
-    return run<film::untidy_queue>(pb, opt, rows, cols, repeat, out_path, no_field);
+    switch (buckets) {  // buckets per key step of the untidy queue (measurements; the library's default is 64)
+      case 8: return run<film::basic_untidy_array_queue<8>>(pb, opt, rows, cols, repeat, out_path, no_field);
+      case 16: return run<film::basic_untidy_array_queue<16>>(pb, opt, rows, cols, repeat, out_path, no_field);
+      case 32: return run<film::basic_untidy_array_queue<32>>(pb, opt, rows, cols, repeat, out_path, no_field);
+      default: return run<film::untidy_queue>(pb, opt, rows, cols, repeat, out_path, no_field);
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "film_fmm: error: %s\n", e.what());
     return 2;

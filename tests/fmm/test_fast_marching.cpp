@@ -121,7 +121,7 @@ TEST_CASE("fast_marching: untidy queue reaches the same cells, with a small orde
   REQUIRE(worst1 < 1.0 / 32);
 }
 
-TEST_CASE("fast_marching: the array and the linked untidy queues give bit-identical fields", "[fmm]") {
+TEST_CASE("fast_marching: the array and the linked untidy queues (32 buckets) give bit-identical fields", "[fmm]") {
   // Same pop order (lowest bucket, LIFO inside it), so every value and count must agree: fast path
   // (textbook rule), generic loop (scikit-fmm rule), early exit with FMM*, cap.
   const auto seed = film::testing::test_seed(13);
@@ -140,7 +140,7 @@ TEST_CASE("fast_marching: the array and the linked untidy queues give bit-identi
         const std::vector<film::cell> none;
         const auto& q = mode == 2 ? qs : none;
         film::fmm_result ra, rb;
-        const auto a = solve<film::untidy_queue>(gr, opt, &ra, q);
+        const auto a = solve<film::basic_untidy_array_queue<32>>(gr, opt, &ra, q);
         const auto b = solve<film::untidy_linked_queue>(gr, opt, &rb, q);
         INFO("trial " << trial << " order " << order << " mode " << mode);
         REQUIRE(ra.frozen == rb.frozen);
@@ -429,7 +429,7 @@ TEST_CASE("fast_marching: FMM* heuristic freezes fewer cells and stays close at 
     const auto a = solve<film::binary_heap_queue>(gr, opt, &full);
     double last_worst = 0.0;
     std::size_t last_frozen = 0;
-    for (double w : {0.25, 0.5, 1.0}) {
+    for (double w : {0.25, 0.5, 0.75, 1.0}) {
       opt.heuristic = true;
       opt.heuristic_weight = w;
       film::fmm_result star;
@@ -443,8 +443,11 @@ TEST_CASE("fast_marching: FMM* heuristic freezes fewer cells and stays close at 
       }
       WARN("FMM* order " << order << " weight " << w << ": froze " << star.frozen << " of " << full.frozen
                          << " cells; worst relative error at the queries " << worst);
-      // A larger weight freezes fewer cells.
+      // A larger weight freezes fewer cells. The error on this room (docs/fmm.md: up to 7.6e-2 at
+      // w = 1) is a regression guard, not a general bound: over 25 agent positions in the peer
+      // benchmark's rooms w = 1 reached 0.2.
       if (last_frozen != 0) REQUIRE(star.frozen <= last_frozen);
+      REQUIRE(worst < (w <= 0.5 ? 0.02 : 0.1));
       last_frozen = star.frozen;
       last_worst = worst;
     }

@@ -615,13 +615,11 @@ class basic_untidy_array_queue : public detail::ring_queue_members<basic_untidy_
   std::uint8_t done_ = 0;
 };
 
-/// The untidy array queue with 32 buckets per key step.
-using untidy_array_queue = basic_untidy_array_queue<32>;
-
 /// The untidy queue with linked entries and per-cell slots: 32 buckets per key step.
 using untidy_linked_queue = basic_untidy_queue<32>;
-/// The default untidy queue: 32 buckets per key step, array buckets (same pop order as
-/// `untidy_linked_queue`).
-using untidy_queue = basic_untidy_array_queue<32>;
+/// The default untidy queue: array buckets, 64 buckets per key step (measured in docs/fmm.md:
+/// 2-5 % faster than 32 on most grids and far closer to the exact order; with 32 buckets it pops
+/// in exactly `untidy_linked_queue`'s order).
+using untidy_queue = basic_untidy_array_queue<64>;
 
 FILM_END_NAMESPACE
