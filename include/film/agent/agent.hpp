@@ -256,6 +256,7 @@ class agent {
       if (cfg_.exclude_placed_from_view) placed_ = put_cells_;  // exactly where it appeared
       else mark_placed_object();
     }
+    if (mark_put || mark_placed) mask_class_.reset();  // target_mask() reads put_cells_ and placed_
   }
 
   // ---- what the agent exposes ----
@@ -305,6 +306,7 @@ class agent {
   // -- perception and mapping --------------------------------------------------------------
   void perceive(const observation& obs) {
     const std::size_t h = obs.height_px, w = obs.width_px, n = h * w;
+    mask_class_.reset();
     depth_buf_.resize(n);
     labels_.resize(n);
     instances_.resize(n);
@@ -351,6 +353,16 @@ class agent {
   }
 
   // -- facts and masks ---------------------------------------------------------------------
+  /// target_mask(cls) of the current frame, computed once per frame and class (the sighting, the
+  /// decision's facts and the interaction's mask read the same one). perceive() and every change of
+  /// what target_mask() excludes (placed_, put_cells_) make it stale.
+  [[nodiscard]] const std::vector<std::uint8_t>& frame_target_mask(class_id cls) {
+    if (!mask_class_ || *mask_class_ != cls) {
+      target_mask(cls, mask_buf_);
+      mask_class_ = cls;
+    }
+    return mask_buf_;
+  }
   /// The mask of the largest instance of class `cls` in the current frame (FILM_SPEC §5.2).
   void target_mask(class_id cls, std::vector<std::uint8_t>& out) {
     const std::size_t n = labels_.size();
@@ -381,16 +393,15 @@ class agent {
   template <class Keep, class F>
   void for_each_pixel_cell(Keep&& keep, F&& f) const {
     const std::size_t n = labels_.size(), w = frame_w_;
-    const double h = deg_to_rad(automaton_.state().horizon_deg), ch = std::cos(h), sh = std::sin(h);
+    const camera_tilt tilt(automaton_.state().horizon_deg, cfg_.projection.camera_height_m);
     const double t = deg_to_rad(pose_.theta_deg), ct = std::cos(t), st = std::sin(t);
     for (std::size_t i = 0; i < n; ++i) {
       if (!keep(i)) continue;
       const double d = depth_buf_[i];
       if (!(d >= 0.0)) continue;  // NaN: no point
-      const double yc = (static_cast<double>(i / w) - camera_.cy_px) / camera_.fy_px;
-      const double xc = (static_cast<double>(i % w) - camera_.cx_px) / camera_.fx_px;
-      const double ahead = d * (ch - yc * sh), right = d * xc;
-      f(i, cfg_.grid.to_cell(pose_.x_m + ahead * ct + right * st, pose_.y_m + ahead * st - right * ct));
+      // Level agent frame (x right, y ahead), then the odometry pose.
+      const camera_point p = tilt.apply(camera_.back_project(static_cast<double>(i / w), static_cast<double>(i % w), d));
+      f(i, cfg_.grid.to_cell(pose_.x_m + p.y_m * ct + p.x_m * st, pose_.y_m + p.y_m * st - p.x_m * ct));
     }
   }
   /// True when `c` or one of its 8 neighbours is set in `cells` (a map plane).
@@ -453,8 +464,7 @@ class agent {
   [[nodiscard]] decision_facts facts_for(class_id cls) {
     decision_facts f;
     f.target_on_map = region_on_map(cls);
-    target_mask(cls, mask_buf_);
-    const auto mask = make_view(static_cast<const std::uint8_t*>(mask_buf_.data()), frame_h_, frame_w_);
+    const auto mask = make_view(frame_target_mask(cls).data(), frame_h_, frame_w_);
     const auto depth = make_view(static_cast<const float*>(depth_buf_.data()), frame_h_, frame_w_);
     f.target = compute_mask_stats(mask, depth);
     if (cfg_.visibility_capsule_distance && f.target.pixel_count > 0)  // not FILM's test (agent_config)
@@ -464,10 +474,10 @@ class agent {
   }
 
   [[nodiscard]] action attach_mask(action_kind kind, class_id cls, mask_source src) {
-    const std::vector<std::uint8_t>* m = &mask_buf_;
+    const std::vector<std::uint8_t>* m = nullptr;
     if (src == mask_source::open_mask && !open_mask_.empty()) m = &open_mask_;
     else if (src == mask_source::put_mask && !put_mask_.empty()) m = &put_mask_;
-    else target_mask(cls, mask_buf_);
+    else m = &frame_target_mask(cls);
     return action::interact(kind, make_view(m->data(), frame_h_, frame_w_));
   }
 
@@ -506,8 +516,8 @@ class agent {
       std::fill(sighted_.begin(), sighted_.end(), std::uint8_t{0});
       sighted_class_ = cls;
     }
-    target_mask(cls, sight_mask_);
-    for_each_pixel_cell([&](std::size_t i) { return sight_mask_[i] != 0; },
+    const std::vector<std::uint8_t>& mask = frame_target_mask(cls);
+    for_each_pixel_cell([&](std::size_t i) { return mask[i] != 0; },
                         [&](std::size_t, cell c) {
                           if (map_.geometry().contains(c)) sighted_[map_.geometry().index(c)] = 1;
                         });
@@ -675,13 +685,15 @@ class agent {
   std::size_t frame_h_ = 0, frame_w_ = 0;
   std::vector<float> depth_buf_;
   std::vector<std::int32_t> labels_, instances_;
-  std::vector<std::uint8_t> prev_rgb_, mask_buf_, open_mask_, put_mask_;
+  std::vector<std::uint8_t> prev_rgb_, open_mask_, put_mask_;
+  std::vector<std::uint8_t> mask_buf_;     // frame_target_mask(): the mask of mask_class_ in this frame
+  std::optional<class_id> mask_class_;     // nullopt: mask_buf_ is stale
   std::vector<std::size_t> counts_;
   std::vector<class_id> alias_;
   std::vector<std::int32_t> label_lut_;
   std::vector<std::uint8_t> deleted_, placed_, goal_, bin_, dil_;
   std::vector<std::uint8_t> put_cells_;  // mark_put_object()
-  std::vector<std::uint8_t> sighted_, sight_mask_;  // record_sighting(): cells, frame mask
+  std::vector<std::uint8_t> sighted_;  // record_sighting(): cells where the target was seen
   class_id sighted_class_ = no_class;
   std::vector<std::int32_t> prev_labels_;  // labels of the frame a put was chosen on
   class_id held_class_ = no_class, put_class_ = no_class, put_receptacle_ = no_class;  // last pickup / put

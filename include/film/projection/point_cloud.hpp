@@ -17,35 +17,6 @@
 
 FILM_BEGIN_NAMESPACE
 
-/// The camera tilt of FILM's mapper (FILM_SPEC §1.3): a rotation about the camera's x axis (right) by
-/// a = −horizon, then a lift by the camera height. Maps a camera-frame point (x right, y forward,
-/// z up) to the *level agent frame*: x right, y forward along the floor, z up from the floor.
-struct camera_tilt {
-  double cos_a = 1.0;       ///< cos(−horizon)
-  double sin_a = 0.0;       ///< sin(−horizon)
-  double height_m = 1.55;   ///< camera height above the floor, metres
-
-  /// @param horizon_deg camera pitch in degrees, positive = looking down (FILM's tracked horizon).
-  /// @param camera_height_m camera height above the floor in metres (FILM: 1.55).
-  /// Like FILM, a tilt with |a| ≤ 0.001 rad is treated as none. @throws std::invalid_argument for
-  /// non-finite arguments.
-  camera_tilt(double horizon_deg, double camera_height_m) : height_m(camera_height_m) {
-    detail::require(std::isfinite(horizon_deg), "film::camera_tilt::camera_tilt(): horizon_deg ", horizon_deg,
-                    ", expected finite");
-    detail::require(std::isfinite(camera_height_m), "film::camera_tilt::camera_tilt(): camera_height_m ",
-                    camera_height_m, ", expected finite");
-    const double a = deg_to_rad(-horizon_deg);
-    if (std::abs(a) > 0.001) {
-      cos_a = std::cos(a);
-      sin_a = std::sin(a);
-    }
-  }
-  /// Level-agent-frame point of a camera-frame point: `y' = cos a·y − sin a·z`, `z' = sin a·y + cos a·z + h`.
-  [[nodiscard]] camera_point apply(const camera_point& p) const noexcept {
-    return {p.x_m, cos_a * p.y_m - sin_a * p.z_m, sin_a * p.y_m + cos_a * p.z_m + height_m};
-  }
-};
-
 /// A point cloud as structure of arrays, level agent frame, metres. Reuse one object across frames:
 /// `make_point_cloud` only allocates when a frame has more points than any before.
 struct point_cloud {

@@ -71,22 +71,18 @@ struct mask_stats {
   detail::require(depth.shape[0] == mask.shape[0] && depth.shape[1] == mask.shape[1],
                   "film::min_capsule_distance(): depth shape ", depth.shape[0], "x", depth.shape[1],
                   " differs from the mask shape ", mask.shape[0], "x", mask.shape[1]);
-  const double h = deg_to_rad(horizon_deg), ch = std::cos(h), sh = std::sin(h);
+  const camera_tilt tilt(horizon_deg, camera_height_m);
   double best = std::numeric_limits<double>::infinity();
-  for (std::size_t r = 0; r < mask.shape[0]; ++r) {
-    const double yc = (static_cast<double>(r) - camera.cy_px) / camera.fy_px;  // image down
+  for (std::size_t r = 0; r < mask.shape[0]; ++r)
     for (std::size_t c = 0; c < mask.shape[1]; ++c) {
       if (mask(r, c) == 0) continue;
       const double t = depth(r, c);
       if (!(t >= 0.0)) continue;  // NaN
-      const double xc = (static_cast<double>(c) - camera.cx_px) / camera.fx_px;
-      const double ahead = t * (ch - yc * sh), right = t * xc;
-      const double up = -t * (yc * ch + sh);  // height relative to the camera
-      const double y = camera_height_m + up;
-      const double off_axis = up > 0.0 ? up : (y < 0.0 ? -y : 0.0);
-      best = std::min(best, std::sqrt(ahead * ahead + right * right + off_axis * off_axis));
+      // Level agent frame: x right, y ahead along the floor, z above the floor.
+      const camera_point p = tilt.apply(camera.back_project(static_cast<double>(r), static_cast<double>(c), t));
+      const double off_axis = p.z_m > camera_height_m ? p.z_m - camera_height_m : (p.z_m < 0.0 ? -p.z_m : 0.0);
+      best = std::min(best, std::sqrt(p.y_m * p.y_m + p.x_m * p.x_m + off_axis * off_axis));
     }
-  }
   return best;
 }
 
