@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "support/data.hpp"
@@ -98,6 +99,29 @@ std::string run_film_plus(const std::filesystem::path& traj, const std::filesyst
   (void)film::run_episode(env, a, ep.start.goal.sentence, film::instruction_of(ep.start.goal), seed);
   return ep.task;
 }
+
+// One side of an on/off comparison of a film+ rule: the summed per-episode counts and the tasks
+// of the episodes that counted.
+struct rule_run {
+  std::size_t count = 0;
+  std::string tasks;
+};
+// Runs `episode(traj, seed, on)` — which returns {count, task name} for one episode — on every
+// trajectory with the rule on, then off (episode k gets derive_seed(base, k) both times).
+template <class Episode>
+std::pair<rule_run, rule_run> rule_on_and_off(const std::vector<std::filesystem::path>& trajs, std::uint64_t base,
+                                              Episode&& episode) {
+  std::pair<rule_run, rule_run> out;
+  for (const bool on : {true, false}) {
+    rule_run& r = on ? out.first : out.second;
+    for (std::size_t k = 0; k < trajs.size(); ++k) {
+      const auto [n, task] = episode(trajs[k], film::derive_seed(base, k), on);
+      r.count += n;
+      if (n > 0) r.tasks += " " + task;
+    }
+  }
+  return out;
+}
 }  // namespace
 
 namespace {
@@ -130,25 +154,17 @@ TEST_CASE("agent episodes: pick_two never picks up again the object it placed (e
   const auto base = film::testing::test_seed(11);
   INFO("base seed " << base);
   // Episodes whose second successful pickup takes the object of the first put.
-  const auto repicks = [&](bool exclude_from_view, std::string& notes) {
-    std::size_t n = 0;
-    for (std::size_t k = 0; k < trajs.size(); ++k) {
-      pick_put_log log;
-      const std::string task = run_film_plus(
-          trajs[k], *alfred, film::derive_seed(base, k), [&](film::agent_config& c) { c.exclude_placed_from_view = exclude_from_view; },
-          [&](film::sim::simulator& sim) { return logging_env{sim, log}; });
-      if (log.picked.size() >= 2 && !log.placed.empty() && log.picked[1] == log.placed[0]) {
-        ++n;
-        notes += " " + task;
-      }
-    }
-    return n;
-  };
-  std::string with_notes, without_notes;
-  const std::size_t with = repicks(true, with_notes), without = repicks(false, without_notes);
-  INFO("re-picked with the option: " << with << with_notes << "; without: " << without << without_notes);
-  CHECK(with == 0);
-  CHECK(without > 0);  // the case exists: the placed object is in view right after the put
+  const auto [with, without] = rule_on_and_off(trajs, base, [&](const auto& traj, std::uint64_t seed, bool on) {
+    pick_put_log log;
+    const std::string task = run_film_plus(
+        traj, *alfred, seed, [&](film::agent_config& c) { c.exclude_placed_from_view = on; },
+        [&](film::sim::simulator& sim) { return logging_env{sim, log}; });
+    const bool repicked = log.picked.size() >= 2 && !log.placed.empty() && log.picked[1] == log.placed[0];
+    return std::pair{std::size_t{repicked ? 1u : 0u}, task};
+  });
+  INFO("re-picked with the option: " << with.count << with.tasks << "; without: " << without.count << without.tasks);
+  CHECK(with.count == 0);
+  CHECK(without.count > 0);  // the case exists: the placed object is in view right after the put
 }
 
 namespace {
@@ -191,23 +207,17 @@ TEST_CASE("agent episodes: after washing, the agent picks up the object it washe
   REQUIRE(trajs.size() > 20);
   const auto base = film::testing::test_seed(13);
   INFO("base seed " << base);
-  const auto wrong_pickups = [&](bool rule, std::string& notes) {
+  const auto [with, without] = rule_on_and_off(trajs, base, [&](const auto& traj, std::uint64_t seed, bool on) {
     std::size_t wrong = 0;
-    for (std::size_t k = 0; k < trajs.size(); ++k) {
-      const std::size_t before = wrong;
-      const std::string task = run_film_plus(
-          trajs[k], *alfred, film::derive_seed(base, k), [&](film::agent_config& c) { c.repick_from_state_receptacle = rule; },
-          [&](film::sim::simulator& sim) { return repick_env{sim, wrong, {}, false}; });
-      if (wrong > before) notes += " " + task;
-    }
-    return wrong;
-  };
-  std::string with_notes, without_notes;
-  const std::size_t with = wrong_pickups(true, with_notes), without = wrong_pickups(false, without_notes);
-  INFO("pickups of another instance while the washed one was in view: with the rule " << with << with_notes
-       << "; without " << without << without_notes);
-  CHECK(with == 0);
-  CHECK(without > 0);  // the case exists (e.g. a second butter knife beside the basin)
+    const std::string task = run_film_plus(
+        traj, *alfred, seed, [&](film::agent_config& c) { c.repick_from_state_receptacle = on; },
+        [&](film::sim::simulator& sim) { return repick_env{sim, wrong, {}, false}; });
+    return std::pair{wrong, task};
+  });
+  INFO("pickups of another instance while the washed one was in view: with the rule " << with.count << with.tasks
+       << "; without " << without.count << without.tasks);
+  CHECK(with.count == 0);
+  CHECK(without.count > 0);  // the case exists (e.g. a second butter knife beside the basin)
 }
 
 TEST_CASE("agent episodes: a target FILM's mapping never registers is approached from its sightings (target_sighting)",
@@ -220,20 +230,16 @@ TEST_CASE("agent episodes: a target FILM's mapping never registers is approached
       *alfred / "json_2.1.0/valid_seen/look_at_obj_in_light-TennisRacket-None-DeskLamp-324/trial_T20190907_065522_867032/traj_data.json"};
   const auto base = film::testing::test_seed(17);
   INFO("base seed " << base);
-  const auto picked = [&](bool rule) {
-    std::size_t n = 0;
-    for (std::size_t k = 0; k < trajs.size(); ++k) {
-      REQUIRE(std::filesystem::exists(trajs[k]));
-      pick_put_log log;
-      (void)run_film_plus(
-          trajs[k], *alfred, film::derive_seed(base, k), [&](film::agent_config& c) { c.target_sighting = rule; },
-          [&](film::sim::simulator& sim) { return logging_env{sim, log}; });
-      n += log.picked.empty() ? 0 : 1;
-    }
-    return n;
-  };
-  const std::size_t with = picked(true), without = picked(false);
-  INFO("episodes that picked up their object: with sightings " << with << " of 2, without " << without);
-  CHECK(with == 2);
-  CHECK(without < 2);  // FILM's map never holds these objects
+  for (const auto& t : trajs) REQUIRE(std::filesystem::exists(t));
+  const auto [with, without] = rule_on_and_off(trajs, base, [&](const auto& traj, std::uint64_t seed, bool on) {
+    pick_put_log log;
+    const std::string task = run_film_plus(
+        traj, *alfred, seed, [&](film::agent_config& c) { c.target_sighting = on; },
+        [&](film::sim::simulator& sim) { return logging_env{sim, log}; });
+    return std::pair{std::size_t{log.picked.empty() ? 0u : 1u}, task};
+  });
+  INFO("episodes that picked up their object: with sightings " << with.count << " of 2" << with.tasks << ", without "
+       << without.count << without.tasks);
+  CHECK(with.count == 2);
+  CHECK(without.count < 2);  // FILM's map never holds these objects
 }
