@@ -12,6 +12,25 @@ else()
 endif()
 target_include_directories(film_test_main INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
+# Precompiled header for every film_add_test executable: Catch2, nlohmann_json and the standard
+# library, which make up most of the ~100k-150k preprocessed lines of each test TU, are parsed once
+# (per build tree) instead of once per TU. film's own headers stay out of it, so each test still has
+# to include what it uses. FILM_TEST_PCH=OFF builds without it.
+option(FILM_TEST_PCH "Precompile Catch2, nlohmann_json and standard headers for the tests" ON)
+if(FILM_TEST_PCH)
+  add_library(film_test_pch OBJECT support/pch.cpp)
+  target_link_libraries(film_test_pch PRIVATE film::film film_test_main film_dev_flags)
+  film_link_optional(film_test_pch)
+  set(_film_pch_headers "${CMAKE_CURRENT_SOURCE_DIR}/support/film_catch.hpp"
+      <algorithm> <array> <cmath> <cstddef> <cstdint> <filesystem> <fstream> <functional> <limits>
+      <map> <memory> <numeric> <optional> <random> <set> <span> <sstream> <string> <string_view>
+      <unordered_map> <utility> <vector>)
+  if(TARGET nlohmann_json::nlohmann_json)
+    list(APPEND _film_pch_headers <nlohmann/json.hpp>)
+  endif()
+  target_precompile_headers(film_test_pch PRIVATE ${_film_pch_headers})
+endif()
+
 # film_add_test(<name> SOURCES <files...> [LIBRARIES <targets...>] [LABELS <labels...>])
 #   One Catch2 executable per component (film_test_<component>); each TEST_CASE becomes a ctest test
 #   labelled `unit`, or LABELS (e.g. `slow`) when given. Label `slow` for cases that take more than a few seconds: the
@@ -23,6 +42,9 @@ function(film_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE film::film film_test_main film_dev_flags ${ARG_LIBRARIES})
   film_link_optional(${name})
+  if(FILM_TEST_PCH)
+    target_precompile_headers(${name} REUSE_FROM film_test_pch)
+  endif()
   # One label per executable (a list would be split by catch_discover_tests' PROPERTIES): LABELS' first
   # entry, else `unit`.
   set(_label unit)
