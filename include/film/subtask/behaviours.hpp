@@ -64,7 +64,8 @@ struct mask_stats {
 /// (FILM compares the planar depth itself, §5.2); used with agent_config::visibility_capsule_distance.
 /// @param depth H × W planar depth, metres (NaN ignored). @param horizon_deg camera pitch, degrees,
 /// > 0 looks down. @param camera_height_m camera above the floor, metres.
-/// @return metres; +inf for an empty mask. @throws std::invalid_argument for mismatched shapes.
+/// @return metres; +inf for an empty mask. @throws std::invalid_argument for mismatched shapes or a
+/// non-finite horizon or camera height (camera_tilt).
 /// Complexity: one pass over the mask; allocates nothing.
 [[nodiscard]] inline double min_capsule_distance(const_mask_view mask, const_depth_view depth, const pinhole_camera& camera,
                                                  double horizon_deg, double camera_height_m) {
