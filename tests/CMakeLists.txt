@@ -34,11 +34,16 @@ endif()
 # film_add_test(<name> SOURCES <files...> [LIBRARIES <targets...>] [LABELS <labels...>])
 #   One Catch2 executable per component (film_test_<component>); each TEST_CASE becomes a ctest test
 #   labelled `unit`, or LABELS (e.g. `slow`) when given. Label `slow` for cases that take more than a few seconds: the
-#   sanitizer pass of scripts/test skips `slow`, `peer` and `package`.
+#   sanitizer pass of scripts/test skips `slow`, `peer` and `package`, and with FILM_SLOW_TESTS=OFF
+#   (that pass) the `slow` executables are not even built.
 #   Tests read FILM_DATA / FILM_ALFRED_DATA from the environment (scripts/test sets them).
 #   TEST_CASE names must not contain square brackets or semicolons (CMake list syntax).
+option(FILM_SLOW_TESTS "Build the test executables labelled `slow` (whole-split data tests)" ON)
 function(film_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
+  if(NOT FILM_SLOW_TESTS AND "slow" IN_LIST ARG_LABELS)
+    return()
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE film::film film_test_main film_dev_flags ${ARG_LIBRARIES})
   film_link_optional(${name})

@@ -2,7 +2,7 @@ film_add_test(film_test_fmm SOURCES test_fast_marching.cpp test_no_alloc.cpp tes
 
 # scikit-fmm as the oracle of film_fmm on synthetic grids and every ALFRED floor plan (exit 77 = skipped
 # when python3-scikit-fmm is missing; the floor plans need FILM_ALFRED_DATA).
-if(FILM_BUILD_EXAMPLES AND FILM_PYTHON)  # film_fmm is defined later, in examples/
+if(TARGET film_fmm AND FILM_PYTHON)
   add_test(NAME film_fmm_skfmm_oracle
            COMMAND ${FILM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/skfmm_oracle.py --film-fmm $<TARGET_FILE:film_fmm>)
   set_tests_properties(film_fmm_skfmm_oracle PROPERTIES LABELS peer SKIP_RETURN_CODE 77)

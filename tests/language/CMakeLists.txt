@@ -4,7 +4,7 @@ film_add_test(film_test_language_film SOURCES test_film_predictions.cpp)
 film_add_test(film_test_language_slow SOURCES test_expert_plans.cpp LABELS slow)
 
 # The CLI tools on a sentence (needs the examples).
-if(FILM_BUILD_EXAMPLES)
+if(TARGET film_parse)
   add_test(NAME film_parse_cli_smoke
            COMMAND sh -c "echo 'Put a chilled apple on the counter.' | \"$<TARGET_FILE:film_parse>\" | grep -q '\"task_type\":\"pick_cool_then_place_in_recep\",\"object_target\":\"Apple\"'")
   set_tests_properties(film_parse_cli_smoke PROPERTIES LABELS "unit;tool")

@@ -2,7 +2,7 @@ film_add_test(film_test_projection SOURCES test_projection.cpp alloc_counter.cpp
 
 # Peer: film_project against the PyTorch CPU implementation of FILM's mapping (skipped, exit 77,
 # when torch is missing).
-if(FILM_BUILD_EXAMPLES AND FILM_PYTHON)
+if(TARGET film_project AND FILM_PYTHON)
   add_test(NAME "projection peer: film_project agrees with the PyTorch FILM mapper within one cell"
            COMMAND ${FILM_PYTHON} ${PROJECT_SOURCE_DIR}/benchmarks/peers/projection_torch.py
                    --check --scenes 12 --film-project $<TARGET_FILE:film_project>)
