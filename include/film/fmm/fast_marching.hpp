@@ -333,15 +333,26 @@ struct fmm_core {
   /// neighbour whose upwind stencil did not change. Values are final in the same sense as
   /// `march` with this queue (each cell freezes at most one bucket early).
   template <int Order, bool Heuristic>
-  static fmm_status fast_march(fmm_marcher<Queue, Order, false>& m, std::size_t& frozen, std::size_t queries_left,
-                               double& max_value) noexcept {
+  static fmm_status fast_march(fmm_marcher<Queue, Order, false>& m, std::size_t& frozen_out, std::size_t queries_left,
+                               double& max_value_out) noexcept {
     auto& ws = m.ws;
     auto q = ws.queue_.cursor();  // the queue's state in locals (registers), committed on return
+    // The counters in locals too (through the references they were read-modify-writes in memory).
+    std::size_t frozen = frozen_out;
+    double max_value = max_value_out;
     struct commit_on_return {
       Queue& queue;
       decltype(q)& ring;
-      ~commit_on_return() { queue.commit(ring); }
-    } commit{ws.queue_, q};
+      std::size_t& frozen_out;
+      const std::size_t& frozen;
+      double& max_value_out;
+      const double& max_value;
+      ~commit_on_return() {
+        queue.commit(ring);
+        frozen_out = frozen;
+        max_value_out = max_value;
+      }
+    } commit{ws.queue_, q, frozen_out, frozen, max_value_out, max_value};
     std::uint8_t* FILM_RESTRICT st = ws.state_.data();
     double* FILM_RESTRICT d = ws.dist_.data();
     const std::uint8_t* FILM_RESTRICT qm = ws.query_.data();
@@ -384,18 +395,29 @@ struct fmm_core {
     // Order 2 from both axes: the quadratic solved relative to the smaller t (no cancellation at
     // large distances); one axis: t + h / sqrt(w); no real root: first order, as in `update()`.
     // `known`: x.w > 0 (x is the axis of a frozen neighbour), one test less.
-    const auto combine = [h, &solve1]<bool known = false>(axis_term x, axis_term y) noexcept {
+    const auto combine = [h, h2 = h * h, &solve1]<bool known = false>(axis_term x, axis_term y) noexcept {
       const double lo = x.t < y.t ? x.t : y.t;
       if (known ? y.w == 0.0 : x.w == 0.0 || y.w == 0.0)
         return lo + ((known ? x.w : x.w + y.w) == 1.0 ? h : h * (2.0 / 3.0));
-      // Relative to lo one axis has e = 0, so only the other one's weight wh and e remain.
+      // Relative to lo one axis has e = 0; with wh the other axis's weight, wl lo's and wa = wh + wl
+      // the root is lo + e wh / wa + sqrt(h^2 / wa - e^2 wh wl / wa^2). The three weight factors
+      // come from a table (wh, wl in {1, 9/4}): no division, and the dependency chain from the
+      // neighbours' values to the root is e, e^2, one multiply, one subtract, the square root and
+      // one add (the term lo + e wh / wa is computed alongside).
+      struct factors {
+        double high, cross, inv;  // wh / wa, wh wl / wa^2, 1 / wa
+      };
+      static constexpr factors f[4] = {{1.0 / 2.0, 1.0 / 4.0, 1.0 / 2.0},
+                                       {4.0 / 13.0, 36.0 / 169.0, 4.0 / 13.0},
+                                       {9.0 / 13.0, 36.0 / 169.0, 4.0 / 13.0},
+                                       {1.0 / 2.0, 1.0 / 4.0, 2.0 / 9.0}};
+      const bool x_low = x.t < y.t;
       const double e = std::fabs(x.t - y.t);
-      const double wh = x.t < y.t ? y.w : x.w;
-      const double wa = x.w + y.w;
-      const double wb = wh * e;
-      const double wc = wh * e * e;
-      const double det = wb * wb - wa * (wc - h * h);
-      if (det > 0.0) return lo + (wb + std::sqrt(det)) / wa;
+      const double wh = x_low ? y.w : x.w;
+      const double wl = x_low ? x.w : y.w;
+      const factors& k = f[2 * static_cast<int>(wh > 1.0) + static_cast<int>(wl > 1.0)];
+      const double r = h2 * k.inv - e * e * k.cross;  // = discriminant / wa^2
+      if (r > 0.0) return (lo + e * k.high) + std::sqrt(r);
       return solve1(x.v1, y.v1);
     };
     // The value of n from its frozen neighbours (any stencil).
@@ -464,7 +486,7 @@ struct fmm_core {
       }
       st[p] = fmm_frozen;
       ++frozen;
-      if (vg > max_value) max_value = vg;
+      max_value = vg > max_value ? vg : max_value;
       // queries_left is 0 only without queries (it returns when it reaches 0): no query-mark load then.
       if (queries_left != 0 && qm[p] != 0 && --queries_left == 0) return fmm_status::queries_frozen;
       std::int64_t r = 0, c = 0;
