@@ -546,10 +546,10 @@ TEST_CASE("fast_marching: bad input throws specific errors", "[fmm][errors]") {
 }
 
 TEST_CASE("fast_marching: the blockwise field copy and blocked count equal the per-cell rule", "[fmm]") {
-  // detail::copy_frozen (plain copy / fill / select per 32-cell block) and detail::count_blocked
-  // (byte-sized partial sums) against the one-cell-at-a-time definition, on rows made of runs of
-  // random states and lengths (uniform blocks, mixed blocks, row tails), lengths across the
-  // 32-cell block and the 255-cell partial sum.
+  // detail::copy_frozen (plain copy / fill / select per 32-cell block), detail::count_blocked and
+  // detail::mask_states (byte-sized partial sums) against the one-cell-at-a-time definition, on
+  // rows made of runs of random states and lengths (uniform blocks, mixed blocks, row tails),
+  // lengths across the 32-cell block and the 255-cell partial sum.
   const auto seed = film::testing::test_seed(977);
   INFO("seed " << seed);
   std::mt19937 g(static_cast<std::mt19937::result_type>(seed));
@@ -572,6 +572,14 @@ TEST_CASE("fast_marching: the blockwise field copy and blocked count equal the p
         blocked += s[c] == film::detail::fmm_mask;
       }
       REQUIRE(film::detail::count_blocked(s.data(), n) == blocked);
+      // detail::mask_states: the states of a mask row (0 = blocked) and their blocked count.
+      std::vector<std::uint8_t> m(n), ms(n, 7);
+      for (std::size_t c = 0; c < n; ++c) m[c] = s[c] == film::detail::fmm_mask ? 0 : static_cast<std::uint8_t>(1 + s[c] * 60);
+      REQUIRE(film::detail::mask_states(m.data(), ms.data(), n) == blocked);
+      for (std::size_t c = 0; c < n; ++c) {
+        INFO("n " << n << " cell " << c << " mask " << int(m[c]));
+        REQUIRE(ms[c] == (m[c] != 0 ? film::detail::fmm_far : film::detail::fmm_mask));
+      }
     }
   }
 }

@@ -283,6 +283,26 @@ inline std::size_t count_blocked(const std::uint8_t* FILM_RESTRICT s, std::size_
   return count;
 }
 
+/// States of one contiguous mask row: `s[c] = fmm_far` where `m[c] != 0`, else `fmm_mask`; returns
+/// the number of `fmm_mask` cells. One pass with byte-sized partial sums (gcc vectorises it), so
+/// the set-up does not read the states a second time to count them.
+inline std::size_t mask_states(const std::uint8_t* FILM_RESTRICT m, std::uint8_t* FILM_RESTRICT s,
+                               std::size_t n) noexcept {
+  static_assert(fmm_far == 0 && fmm_mask == 3, "the branch-free state below");
+  std::size_t count = 0;
+  for (std::size_t c0 = 0; c0 < n; c0 += 255) {
+    const std::size_t e = n - c0 < 255 ? n : c0 + 255;
+    std::uint8_t part = 0;
+    for (std::size_t c = c0; c < e; ++c) {
+      const auto b = static_cast<std::uint8_t>(m[c] == 0);
+      s[c] = static_cast<std::uint8_t>(b * 3);
+      part = static_cast<std::uint8_t>(part + b);
+    }
+    count += part;
+  }
+  return count;
+}
+
 /// out[c] = frozen ? dist[c] : +inf for one contiguous row of n cells, 32 cells at a time: a block
 /// of frozen cells only is a plain copy, one without frozen cells a fill (the common cases on
 /// rooms: large reached, blocked or unreached areas), a mixed block a branch-free select on the
@@ -720,12 +740,15 @@ static fmm_result solve(const fmm_problem& problem, const fmm_options& options, 
   std::size_t blocked = 0;
   for (std::size_t r = 0; r < rows; ++r) {
     std::uint8_t* FILM_RESTRICT srow = st + ws.index(r, 0);
+    bool counted = false;  // blocked cells of this row already counted
     if (problem.traversable.data != nullptr) {
       const std::uint8_t* FILM_RESTRICT m =
           problem.traversable.data + static_cast<std::ptrdiff_t>(r) * problem.traversable.strides[0];
       const std::ptrdiff_t ms = problem.traversable.strides[1];
-      static_assert(detail::fmm_far == 0 && detail::fmm_mask == 3, "the branch-free mask pass below");
-      if (ms == 1) {  // contiguous rows: a vectorisable pass
+      if (ms == 1 && !speed) {  // contiguous rows: states and count in one vectorisable pass
+        blocked += detail::mask_states(m, srow, cols);
+        counted = true;
+      } else if (ms == 1) {
         for (std::size_t c = 0; c < cols; ++c) srow[c] = static_cast<std::uint8_t>((m[c] == 0) * 3);
       } else {
         for (std::size_t c = 0; c < cols; ++c)
@@ -753,7 +776,7 @@ static fmm_result solve(const fmm_problem& problem, const fmm_options& options, 
         }
       }
     }
-    blocked += detail::count_blocked(srow, cols);
+    if (!counted) blocked += detail::count_blocked(srow, cols);
     if (problem.phi.data != nullptr)
       for (std::size_t c = 0; c < cols; ++c)
         if (std::isnan(problem.phi(r, c)))
