@@ -432,11 +432,12 @@ struct fmm_core {
                                        {9.0 / 13.0, 36.0 / 169.0, 4.0 / 13.0},
                                        {1.0 / 2.0, 1.0 / 4.0, 2.0 / 9.0}};
       const bool x_low = x.t < y.t;
-      const double e = std::fabs(x.t - y.t);
+      const double diff = x.t - y.t;  // e^2 = diff^2: no fabs on the chain to the square root
+      const double e = std::fabs(diff);
       const double wh = x_low ? y.w : x.w;
       const double wl = x_low ? x.w : y.w;
       const factors& k = f[2 * static_cast<int>(wh > 1.0) + static_cast<int>(wl > 1.0)];
-      const double r = h2 * k.inv - e * e * k.cross;  // = discriminant / wa^2
+      const double r = h2 * k.inv - diff * diff * k.cross;  // = discriminant / wa^2
       if (r > 0.0) return (lo + e * k.high) + std::sqrt(r);
       return solve1(x.v1, y.v1);
     };
