@@ -56,7 +56,13 @@ function(film_add_test name)
   if(ARG_LABELS)
     list(GET ARG_LABELS 0 _label)
   endif()
-  catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES LABELS ${_label})
+  # `slow` cases start first under ctest -j (a clean build has no timing history to order them by),
+  # so the longest ones do not run last, alone, on one core.
+  set(_cost 0)
+  if(_label STREQUAL "slow")
+    set(_cost 100)
+  endif()
+  catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES LABELS ${_label} COST ${_cost})
 endfunction()
 
 film_add_subdirectories()
