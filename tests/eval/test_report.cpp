@@ -6,9 +6,8 @@
 #include <sstream>
 #include <string>
 
-#include <unistd.h>
-
 #include "support/film_catch.hpp"
+#include "support/scratch_dir.hpp"
 
 using Catch::Matchers::Contains;
 using Catch::Matchers::WithinAbs;
@@ -35,20 +34,9 @@ episode_result sample(std::size_t index, task_type t, std::uint32_t sat, std::ui
   return r;
 }
 
-// A scratch folder under the system temp dir, removed with everything in it at the end of the test.
-struct scratch_dir {
-  std::filesystem::path path;
-  explicit scratch_dir(const std::string& name)
-      : path(std::filesystem::temp_directory_path() / ("film_test_eval_report_" + std::to_string(::getpid()) + "_" + name)) {
-    std::filesystem::remove_all(path);
-    std::filesystem::create_directories(path);
-  }
-  ~scratch_dir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path, ec);
-  }
-  scratch_dir(const scratch_dir&) = delete;
-  scratch_dir& operator=(const scratch_dir&) = delete;
+// Every scratch folder of this file: <temp>/film_test_eval_report_<pid>_<name>.
+struct scratch_dir : film::testing::scratch_dir {
+  explicit scratch_dir(const std::string& name) : film::testing::scratch_dir("eval_report", name) {}
 };
 void write_text(const std::filesystem::path& p, const std::string& s) {
   std::ofstream(p, std::ios::binary | std::ios::trunc) << s;

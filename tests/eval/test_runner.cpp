@@ -13,10 +13,9 @@
 #include <thread>
 #include <vector>
 
-#include <unistd.h>
-
 #include "support/data.hpp"
 #include "support/film_catch.hpp"
+#include "support/scratch_dir.hpp"
 
 using Catch::Matchers::Contains;
 using film::episode_context;
@@ -42,20 +41,9 @@ episode_result fake_episode(const episode_context& ctx) {
   return r;
 }
 
-// A scratch folder under the system temp dir, removed with everything in it at the end of the test.
-struct scratch_dir {
-  std::filesystem::path path;
-  explicit scratch_dir(const std::string& name)
-      : path(std::filesystem::temp_directory_path() / ("film_test_eval_runner_" + std::to_string(::getpid()) + "_" + name)) {
-    std::filesystem::remove_all(path);
-    std::filesystem::create_directories(path);
-  }
-  ~scratch_dir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path, ec);
-  }
-  scratch_dir(const scratch_dir&) = delete;
-  scratch_dir& operator=(const scratch_dir&) = delete;
+// Every scratch folder of this file: <temp>/film_test_eval_runner_<pid>_<name>.
+struct scratch_dir : film::testing::scratch_dir {
+  explicit scratch_dir(const std::string& name) : film::testing::scratch_dir("eval_runner", name) {}
 };
 std::vector<std::string> read_lines(const std::filesystem::path& p) {
   std::ifstream in(p);
