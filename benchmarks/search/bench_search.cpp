@@ -77,11 +77,11 @@ void bm_sample(benchmark::State& state) {
   }
 }
 
-// One whole search decision with the receptacle prior: masks + prior (inside predict_goal) + sample.
-template <std::size_t N>
-void bm_search_step_prior(benchmark::State& state) {
+// One whole search decision: the policy's masks and distribution (predict_goal) + the sample.
+template <template <std::size_t> class Policy, std::size_t N>
+void search_step(benchmark::State& state) {
   const room r(static_cast<std::size_t>(state.range(0)));
-  film::receptacle_prior_search<N> policy;
+  Policy<N> policy;
   const auto in = r.input();
   std::vector<float> dist(N * N);
   film::rng g(1);
@@ -92,20 +92,15 @@ void bm_search_step_prior(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * r.m * r.m));
 }
-
-// The same with the uniform policy (FILM without its network).
+// With the receptacle prior.
+template <std::size_t N>
+void bm_search_step_prior(benchmark::State& state) {
+  search_step<film::receptacle_prior_search, N>(state);
+}
+// With the uniform policy (FILM without its network).
 template <std::size_t N>
 void bm_search_step_uniform(benchmark::State& state) {
-  const room r(static_cast<std::size_t>(state.range(0)));
-  film::uniform_search<N> policy;
-  const auto in = r.input();
-  std::vector<float> dist(N * N);
-  film::rng g(1);
-  for (auto _ : state) {
-    policy.predict_goal(in, film::make_view(dist.data(), N, N));
-    auto s = policy.grid()->sample_goal(film::make_view(static_cast<const float*>(dist.data()), N, N), g);
-    benchmark::DoNotOptimize(s);
-  }
+  search_step<film::uniform_search, N>(state);
 }
 
 // One FMM solve on the same room (traversable = not obstacle), order 2, goal at a free cell.
