@@ -10,7 +10,8 @@
 // Writes <out>/episodes.jsonl (one line per episode, resumable: finished episodes are skipped on
 // restart), <out>/report.json, and pictures of the first --pictures episodes: the final semantic map
 // with the agent's path and goals (<out>/pictures/<k>_map.png) and the last search distribution
-// (<out>/pictures/<k>_search.png).
+// (<out>/pictures/<k>_search.png). With --trace, every episode run also writes its per-action log
+// (agent::log()) to <out>/traces/<k>.jsonl; `--shard k/N` with N the suite size runs episode k alone.
 #include <film/agent/agent.hpp>
 #include <film/agent/colour_segmenter.hpp>
 #include <film/agent/episode.hpp>
@@ -33,12 +34,14 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -64,6 +67,7 @@ struct settings {
   std::size_t pictures = 3;
   std::string parser_model;
   bool quiet = false;
+  bool trace = false;  // write <out>/traces/<k>.jsonl
   std::string planner = "film";  // film | film+ (film's two navigation options that are not in FILM)
 };
 
@@ -188,6 +192,57 @@ void write_pictures(const fs::path& dir, std::size_t k, const eval_agent& a) {
                                film::make_view(a.search_distribution().data(), std::size_t{8}, std::size_t{8}), d);
 }
 
+const char* goal_name(film::goal_kind g) {
+  switch (g) {
+    case film::goal_kind::object: return "object";
+    case film::goal_kind::search: return "search";
+    default: return "none";
+  }
+}
+const char* status_name(film::nav_status s) {
+  switch (s) {
+    case film::nav_status::moving: return "moving";
+    case film::nav_status::reached: return "reached";
+    case film::nav_status::unreachable_fallback: return "unreachable_fallback";
+    default: return "no_goal";
+  }
+}
+
+// One JSON line per primitive action of the episode (agent_log_entry; cells are [row, col] of the
+// map, the pose is metres and degrees in the map frame).
+void write_trace(const fs::path& dir, std::size_t k, const eval_agent& a) {
+  fs::create_directories(dir);
+  const fs::path path = dir / (std::to_string(k) + ".jsonl");
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  const auto class_name = [](film::class_id c) {
+    return c >= 0 && static_cast<std::size_t>(c) < film::alfred_class_count ? std::string(film::alfred_class_name(c))
+                                                                          : std::to_string(c);
+  };
+  for (const auto& e : a.log()) {
+    nlohmann::json j{{"decision", e.decision},
+                     {"subtask", e.subtask_index},
+                     {"target", class_name(e.target)},
+                     {"action", film::to_string(e.action)},
+                     {"amount", e.amount},
+                     {"reason", film::to_string(e.reason)},
+                     {"goal", goal_name(e.goal)},
+                     {"goal_cell", {e.goal_cell.row, e.goal_cell.col}},
+                     {"short_term_goal", {e.short_term_goal.row, e.short_term_goal.col}},
+                     {"planner", status_name(e.planner_status)},
+                     {"goal_distance", std::isfinite(e.goal_distance_cells) ? nlohmann::json(e.goal_distance_cells)
+                                                                            : nlohmann::json(nullptr)},
+                     {"dilation", e.dilation_degree},
+                     {"pose", {e.pose.x_m, e.pose.y_m, e.pose.theta_deg}},
+                     {"on_map", e.target_on_map},
+                     {"in_view", e.target_in_view},
+                     {"env_success", e.env_success},
+                     {"success", e.success},
+                     {"error", e.error}};
+    out << j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
+  }
+  if (!out) throw std::runtime_error("film_eval: --trace: cannot write " + path.string());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -216,6 +271,9 @@ int main(int argc, char** argv) {
                  "instruction2_params_val_seen_appended.json)");
   app.add_option("--parser-model", s.parser_model, "instruction parser model (default: data/language/alfred_parser.txt)");
   app.add_flag("--quiet", s.quiet, "no progress bar");
+  app.add_flag("--trace", s.trace,
+               "write each episode's per-action log to <out>/traces/<k>.jsonl (--shard k/N, N = suite size, runs "
+               "episode k alone)");
   app.add_option("--planner", s.planner,
                  "film = FILM's navigation rules; film+ = with film's options (presets::enable_film_plus)")
       ->check(CLI::IsMember({"film", "film+"}))
@@ -274,6 +332,7 @@ int main(int argc, char** argv) {
       r.id = id;
       const std::size_t ordinal = ctx.index / part.count;  // position within this shard
       if (ordinal < s.pictures) write_pictures(out_dir / "pictures", ctx.index, agent);
+      if (s.trace) write_trace(out_dir / "traces", ctx.index, agent);
       return r;
     };
 

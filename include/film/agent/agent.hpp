@@ -74,6 +74,8 @@ struct agent_log_entry {
   cell goal_cell{-1, -1};              ///< a representative goal cell (search cell or region centre)
   cell short_term_goal{-1, -1};        ///< the planner's short-term goal when it was asked (map cell)
   nav_status planner_status = nav_status::no_goal;  ///< the planner's verdict when it was asked
+  double goal_distance_cells = 0.0;    ///< the planner's FMM distance from the agent to its target, cells (+inf unreachable)
+  std::size_t dilation_degree = 0;     ///< the planner's goal dilation degree after the decision (§2.7)
   pose2 pose;                          ///< the agent's odometry pose when the action was chosen
   bool target_on_map = false;          ///< the target class had a region on the map
   bool target_in_view = false;         ///< the target class was segmented in the frame
@@ -198,6 +200,8 @@ class agent {
     e.goal_cell = goal == goal_kind::search ? search_goal_ : goal == goal_kind::object ? region_cell_ : cell{-1, -1};
     e.short_term_goal = goal == goal_kind::none ? cell{-1, -1} : step.short_term_goal;
     e.planner_status = step.status;
+    e.goal_distance_cells = step.goal_distance_cells;
+    e.dilation_degree = navigator_.dilation_degree();
     e.pose = pose_;
     e.target_on_map = facts.target_on_map;
     e.target_in_view = facts.target.pixel_count > 0;

@@ -116,9 +116,12 @@ namespace presets {
 /// film_alfred()): the planner's `stg_window_fallback` and `turn_on_blocked_diagonal`
 /// (docs/planning.md), the automaton's `waive_centring_after_failed_side_steps` = 2 (docs/subtask.md),
 /// `visibility_capsule_distance`, `exclude_placed_from_view`, `repick_from_state_receptacle` and
-/// `target_sighting` (docs/agent.md).
+/// `target_sighting` (docs/agent.md), and the planner's `relaxed_obstacle_dilation` = 2 and
+/// `fallback_from_first_decision` (docs/planning.md).
 inline void enable_film_plus(agent_config& c) {
   c.planning.stg_window_fallback = true;
+  c.planning.relaxed_obstacle_dilation = 2;
+  c.planning.fallback_from_first_decision = true;
   c.planning.turn_on_blocked_diagonal = true;
   c.automaton.waive_centring_after_failed_side_steps = 2;
   c.visibility_capsule_distance = true;

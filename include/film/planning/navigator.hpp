@@ -79,6 +79,7 @@ class navigator {
     std::fill(visited_.begin(), visited_.end(), std::uint8_t{0});
     degree_ = 0;
     wall_goal_.reset();
+    relaxed_ = false;
     collision_width_ = cfg_.collision_width;
     last_pose_.reset();
     last_action_ = action_kind::stop;
@@ -86,10 +87,12 @@ class navigator {
     field_valid_ = false;
   }
   /// Call when the goal changes (a new search goal or subtask, FILM_SPEC §2.4): resets the dilation
-  /// degree and forgets the wall goal.
+  /// degree, forgets the wall goal and returns to the configured obstacle dilation
+  /// (planning_config::relaxed_obstacle_dilation).
   void new_goal() noexcept {
     degree_ = 0;
     wall_goal_.reset();
+    relaxed_ = false;
   }
 
   /// One decision (FILM_SPEC §2.3–2.7).
@@ -114,9 +117,7 @@ class navigator {
     visited_[static_cast<std::size_t>(agent.row) * cols_ + static_cast<std::size_t>(agent.col)] = 1;
     ++decisions_;
     // §2.2: traversable map (padded).
-    const mask_view trav = make_view(trav_.data(), prow_, pcol_);
-    traversable_map(obstacle, coll, make_view(static_cast<const std::uint8_t*>(visited_.data()), rows_, cols_), agent,
-                    cfg_, make_view(scratch_.data(), prow_, pcol_), trav, mws_);
+    build_traversable(obstacle, agent);
     const auto p = static_cast<std::int32_t>(cfg_.pad);
     const cell agent_p{agent.row + p, agent.col + p};
     // §2.4: padded goal.
@@ -142,22 +143,17 @@ class navigator {
     bool fallback = false;
     double d_agent = solve_target(found, agent_p);
     // §2.7: unreachable goal ⇒ growing dilation, then a wall goal.
-    if (!std::isfinite(d_agent) && decisions_ > 1) {
+    if (!std::isfinite(d_agent) && (decisions_ > 1 || cfg_.fallback_from_first_decision)) {
       fallback = true;
       if (!wall_goal_ && (found || cfg_.semantic_policy)) {
-        // A degree whose target does not touch the agent's 4-connected region cannot be reachable:
-        // skip its solve (planning_config::skip_unreachable_solves; a blocked agent cell solves all).
-        const std::size_t ai = static_cast<std::size_t>(agent_p.row) * pcol_ + static_cast<std::size_t>(agent_p.col);
-        const bool skip = cfg_.skip_unreachable_solves && trav_[ai] != 0;
-        if (skip) mark_agent_region(agent_p);
-        while (!std::isfinite(d_agent) && degree_ + 1 < cfg_.max_goal_dilation) {
-          ++degree_;
-          build_target(found);
-          if (skip && !target_touches_region()) {
-            ++skipped_;
-            continue;
-          }
-          d_agent = solve(agent_p);
+        d_agent = grow_goal_dilation(found, agent_p);
+        // Not in FILM (planning_config::relaxed_obstacle_dilation): retry on thinner obstacles.
+        if (!std::isfinite(d_agent) && cfg_.relaxed_obstacle_dilation > 0 && !relaxed_) {
+          relaxed_ = true;
+          build_traversable(obstacle, agent);
+          degree_ = 0;
+          d_agent = solve_target(found, agent_p);
+          if (!std::isfinite(d_agent)) d_agent = grow_goal_dilation(found, agent_p);
         }
       }
       if (!std::isfinite(d_agent)) {
@@ -190,6 +186,9 @@ class navigator {
     return out;
   }
 
+  /// True while the traversable map uses planning_config::relaxed_obstacle_dilation (until the
+  /// goal changes).
+  [[nodiscard]] bool relaxed() const noexcept { return relaxed_; }
   /// Current goal dilation degree (FILM_SPEC §2.7).
   [[nodiscard]] std::size_t dilation_degree() const noexcept { return degree_; }
   /// The wall goal in map cells, if one replaces the goal (FILM_SPEC §2.7).
@@ -216,6 +215,37 @@ class navigator {
   void finish(const pose2& pose, action_kind a) {
     last_pose_ = pose;
     last_action_ = a;
+  }
+
+  // §2.2: the padded traversable map into trav_, with the configured obstacle dilation or, while
+  // relaxed_, planning_config::relaxed_obstacle_dilation.
+  void build_traversable(strided_view<const float, 2> obstacle, cell agent) {
+    planning_config c = cfg_;
+    if (relaxed_) c.obstacle_dilation = cfg_.relaxed_obstacle_dilation;
+    traversable_map(obstacle, make_view(static_cast<const std::uint8_t*>(collision_.data()), rows_, cols_),
+                    make_view(static_cast<const std::uint8_t*>(visited_.data()), rows_, cols_), agent, c,
+                    make_view(scratch_.data(), prow_, pcol_), make_view(trav_.data(), prow_, pcol_), mws_);
+  }
+
+  // §2.7: grows the goal dilation degree until the agent can reach the target or the degree reaches
+  // max_goal_dilation; returns the agent's distance (+inf = still unreachable).
+  double grow_goal_dilation(bool found, cell agent_p) {
+    // A degree whose target does not touch the agent's 4-connected region cannot be reachable:
+    // skip its solve (planning_config::skip_unreachable_solves; a blocked agent cell solves all).
+    const std::size_t ai = static_cast<std::size_t>(agent_p.row) * pcol_ + static_cast<std::size_t>(agent_p.col);
+    const bool skip = cfg_.skip_unreachable_solves && trav_[ai] != 0;
+    if (skip) mark_agent_region(agent_p);
+    double d_agent = std::numeric_limits<double>::infinity();
+    while (!std::isfinite(d_agent) && degree_ + 1 < cfg_.max_goal_dilation) {
+      ++degree_;
+      build_target(found);
+      if (skip && !target_touches_region()) {
+        ++skipped_;
+        continue;
+      }
+      d_agent = solve(agent_p);
+    }
+    return d_agent;
   }
 
   // Builds the FMM target (goal map or wall goal), solves with early exit at the 9 candidates of
@@ -390,6 +420,7 @@ class navigator {
   std::size_t solves_ = 0, reuses_ = 0, skipped_ = 0;
   std::vector<std::uint8_t> region_mark_;  // mark_agent_region()
   std::size_t degree_ = 0;
+  bool relaxed_ = false;  // planning_config::relaxed_obstacle_dilation in force (until new_goal())
   std::optional<cell> wall_goal_;
   std::size_t collision_width_ = 5;
   std::optional<pose2> last_pose_;

@@ -62,12 +62,29 @@ struct planning_config {
   /// 4-connected traversable region is unreachable (the march spreads exactly over 4-connected
   /// traversable cells from the unblocked goal cells), so its FMM solve is skipped.
   bool skip_unreachable_solves = true;
+  /// Not in FILM (0 = off, FILM). When the goal is still unreachable after the §2.7 growing goal
+  /// dilation, before FILM's wall goal: the navigator rebuilds the traversable map with the obstacles
+  /// dilated by a square of this edge (cells, < obstacle_dilation) instead of obstacle_dilation, and
+  /// tries the goal again from dilation degree 0. It keeps the relaxed map until the goal changes
+  /// (navigator::new_goal()). FILM's 4×4 dilation (20 cm) can close the gaps of a tight room — the agent
+  /// is then boxed in by its own map (every goal unreachable, every wall goal at its own cell) — or keep
+  /// the agent farther from an object on furniture than the 1.5 m at which it can interact.
+  std::size_t relaxed_obstacle_dilation = 0;
+  /// Not in FILM (false = FILM). FILM handles an unreachable goal (§2.7) only after the first
+  /// decision of an episode; at the first one the agent's distance is the filled value (field max + 1),
+  /// which passes the stop test whenever the goal's reachable field is small, so an object seen in the
+  /// first frame but unreachable is "reached" where the agent stands: the look-around fails and the
+  /// object's region is deleted before the agent ever went toward it. true: §2.7 from the first decision.
+  bool fallback_from_first_decision = false;
 
   /// @throws std::invalid_argument naming the first field out of range.
   void validate() const {
     detail::require(std::isfinite(cell_size_m) && cell_size_m > 0, "film::planning_config::validate(): cell_size_m ",
                     cell_size_m, " must be finite and > 0");
     detail::require(obstacle_dilation >= 1, "film::planning_config::validate(): obstacle_dilation 0, expected >= 1");
+    detail::require(relaxed_obstacle_dilation < obstacle_dilation,
+                    "film::planning_config::validate(): relaxed_obstacle_dilation ", relaxed_obstacle_dilation,
+                    " must be < obstacle_dilation ", obstacle_dilation, " (0 = off)");
     detail::require(step_size >= 1, "film::planning_config::validate(): step_size 0, expected >= 1");
     detail::require(collision_width >= 1 && collision_width <= collision_width_max,
                     "film::planning_config::validate(): collision_width ", collision_width, " must be in [1, ",
