@@ -245,11 +245,89 @@ TEST_CASE("planning: an unreachable goal falls back to dilation, then to a wall 
   REQUIRE(nav2.wall_goal()->col < 10);
 }
 
+TEST_CASE("planning: fallback_from_first_decision applies the unreachable-goal fallback at the first decision", "[planning]") {
+  // A goal sealed in a small box: its reachable field is the goal cell alone (the dilated walls fill
+  // the box), so FILM's filled value at the agent (field max + 1 = 1) passes the stop test.
+  map_fixture m(100);
+  m.wall(45, 46, 45, 56);
+  m.wall(55, 56, 45, 56);
+  m.wall(45, 56, 45, 46);
+  m.wall(45, 56, 55, 56);
+  m.goal[50 * 100 + 50] = 1;
+  film::navigator<> film_rule(100, 100);
+  const auto d0 = film_rule.next_action(m.obs(), at({20, 20}, 0.0), m.g());
+  REQUIRE(d0.action == film::action_kind::stop);  // FILM: "reached" 30+ cells from an unreachable goal
+  REQUIRE(d0.status == film::nav_status::reached);
+  REQUIRE(std::isinf(d0.goal_distance_cells));
+  film::planning_config cfg;
+  cfg.fallback_from_first_decision = true;
+  film::navigator<> nav(100, 100, cfg);
+  const auto d1 = nav.next_action(m.obs(), at({20, 20}, 0.0), m.g());
+  REQUIRE(d1.status == film::nav_status::unreachable_fallback);
+  REQUIRE(d1.action != film::action_kind::stop);
+  REQUIRE(nav.dilation_degree() > 0);
+  REQUIRE(std::isfinite(d1.goal_distance_cells));
+  REQUIRE(d1.goal_distance_cells > 11.0);
+}
+
+TEST_CASE("planning: relaxed_obstacle_dilation lets a boxed-in agent out through a gap the 4x4 dilation closes", "[planning]") {
+  // A pocket (rows/cols 10-40) whose only exit is a 5-cell gap in its right wall; the goal is 160+
+  // cells away, beyond any goal dilation < 60.
+  const std::size_t n = 240;
+  map_fixture m(n);
+  m.wall(10, 11, 10, 41);
+  m.wall(40, 41, 10, 41);
+  m.wall(10, 41, 10, 11);
+  m.wall(10, 23, 40, 41);
+  m.wall(28, 41, 40, 41);  // gap: rows 23-27 of column 40
+  m.goal[200 * n + 200] = 1;
+  const std::vector<std::uint8_t> truth(m.obstacle.begin(), m.obstacle.end());
+  const film::pose2 start = at({25, 25}, 0.0);
+  const auto gap_open = [&](const film::navigator<>& nav) {
+    const std::size_t p = nav.config().pad;
+    return nav.traversable()(25 + p, 40 + p) != 0;
+  };
+
+  film::navigator<> film_rule(n, n);
+  (void)film_rule.next_action(m.obs(), start, m.g());
+  auto d = film_rule.next_action(m.obs(), start, m.g());
+  REQUIRE_FALSE(gap_open(film_rule));
+  REQUIRE(film_rule.wall_goal().has_value());  // FILM: a wall goal inside the pocket
+  REQUIRE_FALSE(d.real_goal);
+  REQUIRE_FALSE(film_rule.relaxed());
+
+  film::planning_config cfg;
+  cfg.relaxed_obstacle_dilation = 2;
+  film::navigator<> nav(n, n, cfg);
+  (void)nav.next_action(m.obs(), start, m.g());
+  d = nav.next_action(m.obs(), start, m.g());
+  REQUIRE(nav.relaxed());
+  REQUIRE(gap_open(nav));
+  REQUIRE_FALSE(nav.wall_goal().has_value());
+  REQUIRE(d.real_goal);
+  REQUIRE(std::isfinite(d.goal_distance_cells));
+  // Driven by a point agent, it leaves the pocket and reaches the goal; FILM's rule stops inside.
+  film::pose2 end;
+  nav.reset();
+  REQUIRE(drive(nav, m, truth, start, 600, &end) > 0);
+  REQUIRE(std::hypot(end.x_m - 200.5 * 0.05, end.y_m - 200.5 * 0.05) < 0.55 + 0.05);
+  film_rule.reset();
+  REQUIRE(drive(film_rule, m, truth, start, 600, &end) >= 0);
+  REQUIRE(end.x_m < 41 * 0.05);
+  REQUIRE(end.y_m < 41 * 0.05);
+  // A new goal returns to FILM's dilation.
+  nav.new_goal();
+  REQUIRE_FALSE(nav.relaxed());
+}
+
 TEST_CASE("planning: bad configuration and shapes throw", "[planning][errors]") {
   using Catch::Matchers::Contains;
   film::planning_config cfg;
   cfg.fmm_order = 3;
   REQUIRE_THROWS_WITH(film::navigator<>(10, 10, cfg), Contains("fmm_order 3"));
+  cfg = {};
+  cfg.relaxed_obstacle_dilation = 4;
+  REQUIRE_THROWS_WITH(film::navigator<>(10, 10, cfg), Contains("relaxed_obstacle_dilation 4 must be < obstacle_dilation 4"));
   cfg = {};
   cfg.cell_size_m = -1;
   REQUIRE_THROWS_WITH(film::navigator<>(10, 10, cfg), Contains("cell_size_m -1"));
