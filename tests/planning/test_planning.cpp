@@ -320,6 +320,39 @@ TEST_CASE("planning: relaxed_obstacle_dilation lets a boxed-in agent out through
   REQUIRE_FALSE(nav.relaxed());
 }
 
+TEST_CASE("planning: entering the relaxed map forgets the collision strips marked so far", "[planning]") {
+  const std::size_t n = 240;
+  film::planning_config cfg;
+  cfg.relaxed_obstacle_dilation = 2;
+  film::navigator<> nav(n, n, cfg);
+  map_fixture open_map(n);
+  open_map.goal[50 * n + 200] = 1;
+  const film::pose2 here = at({50, 50}, 0.0);
+  REQUIRE(nav.next_action(open_map.obs(), here, open_map.g()).action == film::action_kind::move_ahead);
+  (void)nav.next_action(open_map.obs(), here, open_map.g());  // it did not move: a collision strip
+  const auto marked = [&] {
+    std::size_t k = 0;
+    const auto cm = nav.collision_map();
+    for (std::size_t r = 0; r < n; ++r)
+      for (std::size_t c = 0; c < n; ++c) k += cm(r, c) != 0;
+    return k;
+  };
+  REQUIRE(marked() > 0);
+  REQUIRE_FALSE(nav.relaxed());
+  // The agent is now sealed in a box (3 cells thick, even the thinner dilation keeps it closed).
+  map_fixture sealed(n);
+  sealed.goal = open_map.goal;
+  sealed.wall(35, 38, 35, 66);
+  sealed.wall(63, 66, 35, 66);
+  sealed.wall(35, 66, 35, 38);
+  sealed.wall(35, 66, 63, 66);
+  const auto d = nav.next_action(sealed.obs(), at({50, 45}, 0.0), sealed.g());
+  REQUIRE(nav.relaxed());
+  REQUIRE(marked() == 0);
+  REQUIRE(nav.wall_goal().has_value());
+  REQUIRE_FALSE(d.real_goal);
+}
+
 TEST_CASE("planning: bad configuration and shapes throw", "[planning][errors]") {
   using Catch::Matchers::Contains;
   film::planning_config cfg;

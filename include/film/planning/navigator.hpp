@@ -150,6 +150,7 @@ class navigator {
         // Not in FILM (planning_config::relaxed_obstacle_dilation): retry on thinner obstacles.
         if (!std::isfinite(d_agent) && cfg_.relaxed_obstacle_dilation > 0 && !relaxed_) {
           relaxed_ = true;
+          std::fill(collision_.begin(), collision_.end(), std::uint8_t{0});  // strips marked so far
           build_traversable(obstacle, agent);
           degree_ = 0;
           d_agent = solve_target(found, agent_p);

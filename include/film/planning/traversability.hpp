@@ -64,11 +64,13 @@ struct planning_config {
   bool skip_unreachable_solves = true;
   /// Not in FILM (0 = off, FILM). When the goal is still unreachable after the §2.7 growing goal
   /// dilation, before FILM's wall goal: the navigator rebuilds the traversable map with the obstacles
-  /// dilated by a square of this edge (cells, < obstacle_dilation) instead of obstacle_dilation, and
-  /// tries the goal again from dilation degree 0. It keeps the relaxed map until the goal changes
+  /// dilated by a square of this edge (cells, < obstacle_dilation) instead of obstacle_dilation,
+  /// forgets the collision strips marked so far (§2.3: FILM never clears them within an episode; new
+  /// collisions are marked again), and tries the goal again from dilation degree 0. It keeps the
+  /// relaxed map until the goal changes
   /// (navigator::new_goal()). FILM's 4×4 dilation (20 cm) can close the gaps of a tight room — the agent
-  /// is then boxed in by its own map (every goal unreachable, every wall goal at its own cell) — or keep
-  /// the agent farther from an object on furniture than the 1.5 m at which it can interact.
+  /// is then boxed in by its own map (every goal unreachable, every wall goal at its own cell), and so
+  /// can a collision strip across a 25 cm corridor.
   std::size_t relaxed_obstacle_dilation = 0;
   /// Not in FILM (false = FILM). FILM handles an unreachable goal (§2.7) only after the first
   /// decision of an episode; at the first one the agent's distance is the filled value (field max + 1),
