@@ -68,7 +68,7 @@ struct settings {
   std::string parser_model;
   bool quiet = false;
   bool trace = false;  // write <out>/traces/<k>.jsonl
-  std::string planner = "film";  // film | film+ (film's two navigation options that are not in FILM)
+  std::string planner = "film";  // film | film+ (presets::enable_film_plus: film's options that are not in FILM)
 };
 
 // One ALFRED episode: a trajectory and the annotation to take the goal sentence from.
@@ -192,43 +192,23 @@ void write_pictures(const fs::path& dir, std::size_t k, const eval_agent& a) {
                                film::make_view(a.search_distribution().data(), std::size_t{8}, std::size_t{8}), d);
 }
 
-const char* goal_name(film::goal_kind g) {
-  switch (g) {
-    case film::goal_kind::object: return "object";
-    case film::goal_kind::search: return "search";
-    default: return "none";
-  }
-}
-const char* status_name(film::nav_status s) {
-  switch (s) {
-    case film::nav_status::moving: return "moving";
-    case film::nav_status::reached: return "reached";
-    case film::nav_status::unreachable_fallback: return "unreachable_fallback";
-    default: return "no_goal";
-  }
-}
-
 // One JSON line per primitive action of the episode (agent_log_entry; cells are [row, col] of the
 // map, the pose is metres and degrees in the map frame).
 void write_trace(const fs::path& dir, std::size_t k, const eval_agent& a) {
   fs::create_directories(dir);
   const fs::path path = dir / (std::to_string(k) + ".jsonl");
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  const auto class_name = [](film::class_id c) {
-    return c >= 0 && static_cast<std::size_t>(c) < film::alfred_class_count ? std::string(film::alfred_class_name(c))
-                                                                          : std::to_string(c);
-  };
   for (const auto& e : a.log()) {
     nlohmann::json j{{"decision", e.decision},
                      {"subtask", e.subtask_index},
-                     {"target", class_name(e.target)},
+                     {"target", film::detail::class_to_json(e.target)},  // as episodes.jsonl writes classes
                      {"action", film::to_string(e.action)},
                      {"amount", e.amount},
                      {"reason", film::to_string(e.reason)},
-                     {"goal", goal_name(e.goal)},
+                     {"goal", film::to_string(e.goal)},
                      {"goal_cell", {e.goal_cell.row, e.goal_cell.col}},
                      {"short_term_goal", {e.short_term_goal.row, e.short_term_goal.col}},
-                     {"planner", status_name(e.planner_status)},
+                     {"planner", film::to_string(e.planner_status)},
                      {"goal_distance", std::isfinite(e.goal_distance_cells) ? nlohmann::json(e.goal_distance_cells)
                                                                             : nlohmann::json(nullptr)},
                      {"dilation", e.dilation_degree},

@@ -17,6 +17,13 @@ struct map_fixture {
     for (std::size_t r = r0; r < r1; ++r)
       for (std::size_t c = c0; c < c1; ++c) obstacle[r * n + c] = 1.0f;
   }
+  // The walls of the box rows [r0, r1) × cols [c0, c1), `t` cells thick.
+  void box(std::size_t r0, std::size_t r1, std::size_t c0, std::size_t c1, std::size_t t = 1) {
+    wall(r0, r0 + t, c0, c1);
+    wall(r1 - t, r1, c0, c1);
+    wall(r0, r1, c0, c0 + t);
+    wall(r0, r1, c1 - t, c1);
+  }
   [[nodiscard]] film::strided_view<const float, 2> obs() const { return film::make_view(obstacle.data(), n, n); }
   [[nodiscard]] film::const_mask_view g() const { return film::make_view(goal.data(), n, n); }
 };
@@ -221,10 +228,7 @@ TEST_CASE("planning: navigator escapes after collisions with an unmapped obstacl
 TEST_CASE("planning: an unreachable goal falls back to dilation, then to a wall goal", "[planning]") {
   map_fixture m(100);
   // The goal sits inside a closed box far larger than any dilation can bridge... a thin box first:
-  m.wall(40, 41, 40, 61);
-  m.wall(60, 61, 40, 61);
-  m.wall(40, 61, 40, 41);
-  m.wall(40, 61, 60, 61);
+  m.box(40, 61, 40, 61);
   m.goal[50 * 100 + 50] = 1;
   film::navigator<> nav(100, 100);
   auto d = nav.next_action(m.obs(), at({20, 20}, 0.0), m.g());  // first decision: no fallback yet
@@ -249,10 +253,7 @@ TEST_CASE("planning: fallback_from_first_decision applies the unreachable-goal f
   // A goal sealed in a small box: its reachable field is the goal cell alone (the dilated walls fill
   // the box), so FILM's filled value at the agent (field max + 1 = 1) passes the stop test.
   map_fixture m(100);
-  m.wall(45, 46, 45, 56);
-  m.wall(55, 56, 45, 56);
-  m.wall(45, 56, 45, 46);
-  m.wall(45, 56, 55, 56);
+  m.box(45, 56, 45, 56);
   m.goal[50 * 100 + 50] = 1;
   film::navigator<> film_rule(100, 100);
   const auto d0 = film_rule.next_action(m.obs(), at({20, 20}, 0.0), m.g());
@@ -342,10 +343,7 @@ TEST_CASE("planning: entering the relaxed map forgets the collision strips marke
   // The agent is now sealed in a box (3 cells thick, even the thinner dilation keeps it closed).
   map_fixture sealed(n);
   sealed.goal = open_map.goal;
-  sealed.wall(35, 38, 35, 66);
-  sealed.wall(63, 66, 35, 66);
-  sealed.wall(35, 66, 35, 38);
-  sealed.wall(35, 66, 63, 66);
+  sealed.box(35, 66, 35, 66, 3);
   const auto d = nav.next_action(sealed.obs(), at({50, 45}, 0.0), sealed.g());
   REQUIRE(nav.relaxed());
   REQUIRE(marked() == 0);

@@ -62,6 +62,16 @@ enum class goal_kind : std::uint8_t {
   none,    ///< no goal (the episode has not started or is over)
 };
 
+/// The goal kind's name ("object", "search", "none").
+[[nodiscard]] constexpr std::string_view to_string(goal_kind g) noexcept {
+  switch (g) {
+    case goal_kind::object: return "object";
+    case goal_kind::search: return "search";
+    case goal_kind::none: break;
+  }
+  return "none";
+}
+
 /// One primitive action of the agent, for pictures and analysis (FILM's per-step log).
 struct agent_log_entry {
   std::size_t decision = 0;            ///< decision counter (FILM's `steps`) when the action was chosen

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <limits>
 #include <optional>
+#include <string_view>
 #include <vector>
 
 #include <film/config.hpp>
@@ -31,6 +32,17 @@ enum class nav_status : std::uint8_t {
   unreachable_fallback,  ///< the goal was unreachable: dilated goal or a wall goal is being pursued
   no_goal,               ///< the goal map is empty (action = stop; the caller must choose a goal)
 };
+
+/// The status's name ("moving", "reached", "unreachable_fallback", "no_goal").
+[[nodiscard]] constexpr std::string_view to_string(nav_status s) noexcept {
+  switch (s) {
+    case nav_status::moving: return "moving";
+    case nav_status::reached: return "reached";
+    case nav_status::unreachable_fallback: return "unreachable_fallback";
+    case nav_status::no_goal: break;
+  }
+  return "no_goal";
+}
 
 /// One decision of `navigator::next_action`.
 struct nav_decision {

@@ -70,7 +70,7 @@ struct planning_config {
   /// relaxed map until the goal changes
   /// (navigator::new_goal()). FILM's 4×4 dilation (20 cm) can close the gaps of a tight room — the agent
   /// is then boxed in by its own map (every goal unreachable, every wall goal at its own cell), and so
-  /// can a collision strip across a 25 cm corridor.
+  /// can the collision strips.
   std::size_t relaxed_obstacle_dilation = 0;
   /// Not in FILM (false = FILM). FILM handles an unreachable goal (§2.7) only after the first
   /// decision of an episode; at the first one the agent's distance is the filled value (field max + 1),
