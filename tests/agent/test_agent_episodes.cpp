@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -128,43 +129,89 @@ namespace {
 // The object ids of the successful pickups and puts of one episode, in order.
 struct pick_put_log {
   std::vector<std::string> picked, placed;
+  std::vector<std::string> receptacles;  // where each placed goal object went (goal_receptacle())
 };
 struct logging_env {
   film::sim::simulator& sim;
   pick_put_log& log;
+  // The id of `r` or of its nearest container whose id names the goal's parent class, as ALFRED's
+  // goal test matches receptacles (a slice put on a plate inside the fridge is in the fridge).
+  [[nodiscard]] std::string goal_receptacle(std::int32_t r) const {
+    const auto& st = sim.state();
+    const auto name = film::alfred_class_name(st.goal.parent_target);
+    for (std::int32_t p = r; p >= 0; p = st.objects[static_cast<std::size_t>(p)].parent)
+      if (st.objects[static_cast<std::size_t>(p)].id.find(name) != std::string::npos) return st.objects[static_cast<std::size_t>(p)].id;
+    return r >= 0 ? st.objects[static_cast<std::size_t>(r)].id : std::string();
+  }
   film::observation reset() { return sim.reset(); }
   film::step_result step(const film::action& a) {
     const std::int32_t held = sim.state().agent.held;
     film::step_result r = sim.step(a);
     if (r.success && a.kind == film::action_kind::pickup_object)
       log.picked.push_back(sim.state().objects[static_cast<std::size_t>(sim.state().agent.held)].id);
-    if (r.success && a.kind == film::action_kind::put_object && held >= 0)
-      log.placed.push_back(sim.state().objects[static_cast<std::size_t>(held)].id);
+    if (r.success && a.kind == film::action_kind::put_object && held >= 0) {
+      const auto& o = sim.state().objects[static_cast<std::size_t>(held)];
+      log.placed.push_back(o.id);
+      if (o.id.find(film::alfred_class_name(sim.state().goal.object_target)) != std::string::npos)  // not the knife
+        log.receptacles.push_back(goal_receptacle(o.parent));
+    }
     return r;
   }
 };
+}  // namespace
+
+namespace {
+// The pick_two_obj_and_place trajectories of valid_seen with the film+ rule `flag` on, then off:
+// an episode counts when `note(log)` returns a text (printed after its task name).
+template <class Note>
+std::pair<rule_run, rule_run> pick_two_on_and_off(const std::filesystem::path& alfred, std::uint64_t base,
+                                                  bool film::agent_config::*flag, Note&& note) {
+  const auto trajs = valid_seen_trajectories(alfred, "pick_two_obj_and_place");
+  REQUIRE(trajs.size() > 20);
+  return rule_on_and_off(trajs, base, [&](const auto& traj, std::uint64_t seed, bool on) {
+    pick_put_log log;
+    const std::string task = run_film_plus(
+        traj, alfred, seed, [&](film::agent_config& c) { c.*flag = on; },
+        [&](film::sim::simulator& sim) { return logging_env{sim, log}; });
+    const std::optional<std::string> n = note(log);
+    return std::pair{std::size_t{n ? 1u : 0u}, n ? task + *n : task};
+  });
+}
 }  // namespace
 
 TEST_CASE("agent episodes: pick_two never picks up again the object it placed (exclude_placed_from_view)",
           "[agent][e2e][data]") {
   const auto alfred = film::testing::alfred_data_dir();
   FILM_REQUIRE_DATA(alfred, "ALFRED data");
-  const auto trajs = valid_seen_trajectories(*alfred, "pick_two_obj_and_place");
-  REQUIRE(trajs.size() > 20);
   const auto base = film::testing::test_seed(11);
   INFO("base seed " << base);
   // Episodes whose second successful pickup takes the object of the first put.
-  const auto [with, without] = rule_on_and_off(trajs, base, [&](const auto& traj, std::uint64_t seed, bool on) {
-    pick_put_log log;
-    const std::string task = run_film_plus(
-        traj, *alfred, seed, [&](film::agent_config& c) { c.exclude_placed_from_view = on; },
-        [&](film::sim::simulator& sim) { return logging_env{sim, log}; });
-    const bool repicked = log.picked.size() >= 2 && !log.placed.empty() && log.picked[1] == log.placed[0];
-    return std::pair{std::size_t{repicked ? 1u : 0u}, task};
-  });
+  const auto [with, without] =
+      pick_two_on_and_off(*alfred, base, &film::agent_config::exclude_placed_from_view, [](const pick_put_log& log) {
+        const bool repicked = log.picked.size() >= 2 && !log.placed.empty() && log.picked[1] == log.placed[0];
+        return repicked ? std::optional<std::string>("") : std::nullopt;
+      });
   INFO("re-picked with the option: " << with.count << with.tasks << "; without: " << without.count << without.tasks);
   CHECK(with.count == 0);
   CHECK(without.count > 0);  // the case exists: the placed object is in view right after the put
+}
+
+TEST_CASE("agent episodes: pick_two puts the second object into the receptacle of the first (place_second_with_first)",
+          "[agent][e2e][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  const auto base = film::testing::test_seed(19);
+  INFO("base seed " << base);
+  // Episodes whose first two successful puts of goal objects went into two different receptacles.
+  const auto [with, without] =
+      pick_two_on_and_off(*alfred, base, &film::agent_config::place_second_with_first, [](const pick_put_log& log) {
+        const auto& r = log.receptacles;
+        const bool split = r.size() >= 2 && r[0] != r[1];
+        return split ? std::optional<std::string>(" (" + r[0] + ", " + r[1] + ")") : std::nullopt;
+      });
+  INFO("two receptacles with the rule: " << with.count << with.tasks << "; without: " << without.count << without.tasks);
+  CHECK(with.count == 0);
+  CHECK(without.count > 0);  // the case exists: several drawers or cabinets of the class
 }
 
 namespace {

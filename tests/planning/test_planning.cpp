@@ -351,6 +351,41 @@ TEST_CASE("planning: entering the relaxed map forgets the collision strips marke
   REQUIRE_FALSE(d.real_goal);
 }
 
+TEST_CASE("planning: avoid_blocked_moves never repeats a MoveAhead blocked from the same cell and heading", "[planning]") {
+  const std::size_t n = 240;
+  map_fixture open_map(n);
+  open_map.goal[50 * n + 200] = 1;
+  map_fixture sealed(n);
+  sealed.goal = open_map.goal;
+  sealed.box(35, 66, 35, 66, 3);
+  const film::pose2 here = at({50, 50}, 0.0);
+  // Blocked at `here`, then boxed in (the relaxed map forgets the strip), then back at `here` facing
+  // the goal on the open map: FILM's rules move ahead into the known obstacle again.
+  const auto replay = [&](bool avoid) {
+    film::planning_config cfg;
+    cfg.relaxed_obstacle_dilation = 2;
+    cfg.avoid_blocked_moves = avoid;
+    film::navigator<> nav(n, n, cfg);
+    REQUIRE(nav.next_action(open_map.obs(), here, open_map.g()).action == film::action_kind::move_ahead);
+    (void)nav.next_action(open_map.obs(), here, open_map.g());  // it did not move: blocked
+    (void)nav.next_action(sealed.obs(), at({50, 45}, 0.0), sealed.g());
+    REQUIRE(nav.relaxed());
+    const auto cm = nav.collision_map();
+    REQUIRE(cm(50, 55) == 0);  // the strip 20-25 cm ahead of `here` was forgotten
+    const std::size_t vetoed_before = nav.vetoed_moves();
+    const auto d = nav.next_action(open_map.obs(), here, open_map.g());
+    return std::make_pair(d.action, std::make_pair(nav.vetoed_moves() - vetoed_before, nav.collision_map()(50, 55)));
+  };
+  const auto film_rules = replay(false);
+  CHECK(film_rules.first == film::action_kind::move_ahead);
+  CHECK(film_rules.second.first == 0);
+  const auto avoided = replay(true);
+  // The goal is straight ahead: turn right, and the strip is marked again.
+  CHECK(avoided.first == film::action_kind::rotate_right);
+  CHECK(avoided.second.first == 1);
+  CHECK(avoided.second.second != 0);
+}
+
 TEST_CASE("planning: bad configuration and shapes throw", "[planning][errors]") {
   using Catch::Matchers::Contains;
   film::planning_config cfg;

@@ -164,6 +164,10 @@ class agent {
     sighted_.assign(map_.plane_size(), 0);
     sighted_class_ = no_class;
     puts_done_ = 0;
+    first_cells_.assign(map_.plane_size(), 0);
+    first_zone_.assign(map_.plane_size(), 0);
+    first_class_ = no_class;
+    restrict_first_ = false;
     held_class_ = put_class_ = put_receptacle_ = no_class;
     navigator_.reset();
     if (valid_instruction_) {
@@ -186,6 +190,7 @@ class agent {
   /// @pre !done() (otherwise the stop token is returned).
   [[nodiscard]] action act() {
     if (done()) return action::stop();
+    update_first_receptacle_restriction();
     decision_facts facts = facts_for(automaton_.target_class());
     goal_kind goal = goal_kind::none;
     nav_decision step;
@@ -238,6 +243,11 @@ class agent {
       holding_ = true;
       held_class_ = e.target;
     }
+    if (cfg_.place_second_with_first && rep.success && puts_done_ == 0 &&
+        instruction_.type == task_type::pick_two_obj_and_place &&
+        (last_action_.kind == action_kind::open_object ||
+         (last_action_.kind == action_kind::put_object && first_class_ != e.target)))
+      record_first_receptacle(e.target, last_action_.mask);  // the mask on the frame it was chosen on
     if (rep.success && last_action_.kind == action_kind::put_object) {
       holding_ = false;
       mark_placed = ++puts_done_ == 1 && instruction_.type == task_type::pick_two_obj_and_place;
@@ -396,6 +406,7 @@ class agent {
       drop_placed_instances(want);
     if (cfg_.repick_from_state_receptacle && put_class_ >= 0 && cls == put_class_ && changes_state(put_receptacle_))
       keep_instances_in_receptacle(want);
+    if (restricts_to_first(cls)) keep_instances_on(want, first_cells_);
     const auto best = static_cast<std::int32_t>(std::max_element(counts_.begin(), counts_.end()) - counts_.begin());
     if (counts_[static_cast<std::size_t>(best)] == 0) return;
     for (std::size_t i = 0; i < n; ++i) out[i] = (labels_[i] == want && instances_[i] == best) ? 1 : 0;
@@ -451,11 +462,45 @@ class agent {
   }
   /// agent_config::repick_from_state_receptacle: when an instance of `want` lies where the put
   /// object appeared (put_cells_), drops every other instance.
-  void keep_instances_in_receptacle(class_id want) {
-    instances_on(want, put_cells_);
+  void keep_instances_in_receptacle(class_id want) { keep_instances_on(want, put_cells_); }
+  /// When an instance of `want` lies on `cells` (instances_on()), drops every other instance.
+  void keep_instances_on(class_id want, const std::vector<std::uint8_t>& cells) {
+    instances_on(want, cells);
     if (std::find(on_cells_.begin(), on_cells_.end(), std::uint8_t{1}) == on_cells_.end()) return;  // none: FILM's rule
     for (std::size_t k = 0; k < counts_.size(); ++k)
       if (!on_cells_[k]) counts_[k] = 0;
+  }
+  /// agent_config::place_second_with_first: the map cells of the pixels of `mask` (the first
+  /// receptacle's interaction mask, on the current frame) and, dilated by one cell, its zone.
+  void record_first_receptacle(class_id cls, const std::vector<std::uint8_t>& mask) {
+    if (cls < 0 || mask.size() != labels_.size()) return;
+    std::fill(first_cells_.begin(), first_cells_.end(), std::uint8_t{0});
+    bool any = false;
+    for_each_pixel_cell([&](std::size_t i) { return mask[i] != 0; },
+                        [&](std::size_t, cell c) {
+                          if (!map_.geometry().contains(c)) return;
+                          first_cells_[map_.geometry().index(c)] = 1;
+                          any = true;
+                        });
+    first_class_ = any ? cls : no_class;
+    const std::size_t cols = map_.cols();
+    for (std::size_t i = 0; i < first_zone_.size(); ++i)
+      first_zone_[i] = near_set(first_cells_, {static_cast<std::int32_t>(i / cols), static_cast<std::int32_t>(i % cols)});
+  }
+  /// Whether the goal region and target of class `cls` are restricted to the first receptacle now.
+  [[nodiscard]] bool restricts_to_first(class_id cls) const noexcept { return restrict_first_ && cls == first_class_; }
+  /// Once per decision: restrict after the first put while some of the class's region (FILM's
+  /// rules: channel, sightings, minus deletions) lies in the first receptacle's zone.
+  void update_first_receptacle_restriction() {
+    const class_id cls = automaton_.target_class();
+    const bool was = restrict_first_;
+    restrict_first_ = false;
+    if (cfg_.place_second_with_first && puts_done_ >= 1 && cls >= 0 && cls == first_class_) {
+      const float* p = channel_or_null(cls);
+      for (std::size_t i = 0; i < map_.plane_size() && !restrict_first_; ++i)
+        restrict_first_ = first_zone_[i] && region_cell(p, cls, i);
+    }
+    if (restrict_first_ != was) mask_class_.reset();  // target_mask() reads restrict_first_
   }
   /// The receptacles whose contents change state: SinkBasin (clean), Microwave (heat), Fridge (cool).
   [[nodiscard]] static bool changes_state(class_id c) noexcept {
@@ -511,7 +556,8 @@ class agent {
     return cfg_.target_sighting && cls == sighted_class_ && sighted_[i] != 0;
   }
   [[nodiscard]] bool region_cell(const float* channel, class_id cls, std::size_t i) const noexcept {
-    return ((channel != nullptr && channel[i] > 0.0f) || sighted(cls, i)) && !excluded(cls, i);
+    return ((channel != nullptr && channel[i] > 0.0f) || sighted(cls, i)) && !excluded(cls, i) &&
+           (!restricts_to_first(cls) || first_zone_[i]);
   }
   [[nodiscard]] bool region_on_map(class_id cls) const {
     const float* p = channel_or_null(cls);
@@ -714,6 +760,11 @@ class agent {
   std::vector<std::size_t> hits_, seen_;   // instances_on() scratch, per instance
   std::vector<std::uint8_t> on_cells_;
   std::size_t puts_done_ = 0;
+  // agent_config::place_second_with_first: the first receptacle's cells, their zone, its class, and
+  // whether they restrict the current decision (update_first_receptacle_restriction()).
+  std::vector<std::uint8_t> first_cells_, first_zone_;
+  class_id first_class_ = no_class;
+  bool restrict_first_ = false;
   std::vector<std::int32_t> lab_;
   std::vector<component> components_;
   cell search_goal_{0, 0};

@@ -51,6 +51,15 @@ struct agent_config {
   /// agent may take another instance of the class next to the receptacle (a second butter knife
   /// beside the sink, a slice left on the table), whose state did not change.
   bool repick_from_state_receptacle = false;
+  /// Not in FILM (false = FILM: the nearest region of the receptacle class, §2.4, and its largest
+  /// instance in view, §5.2). pick_two_obj_and_place, whose goal needs both objects in one
+  /// receptacle: the receptacle the agent opened or put the first object into is remembered (the
+  /// pixels of that interaction's mask, projected by the agent's own depth, camera and pose), and
+  /// after the first put the receptacle's goal region is only its cells within one cell of them, and
+  /// the interaction target in view an instance whose pixels mostly project next to them; FILM's
+  /// rules when none is (the region deleted after a look-around, or no instance there in view).
+  /// Without it the second object often goes into another drawer or cabinet of the same class.
+  bool place_second_with_first = false;
   /// Not in FILM (false = FILM: a class is found only through its map channel, §2.4). The current
   /// target's largest instance in each frame is also projected (its pixels by the agent's own depth,
   /// camera and pose) into a sighting plane that counts as the target's region, so a target FILM's
@@ -115,9 +124,9 @@ namespace presets {
 /// Turns on film's options that are not FILM's rules (`film_eval --planner film+`; all off in
 /// film_alfred()): the planner's `stg_window_fallback` and `turn_on_blocked_diagonal`
 /// (docs/planning.md), the automaton's `waive_centring_after_failed_side_steps` = 2 (docs/subtask.md),
-/// `visibility_capsule_distance`, `exclude_placed_from_view`, `repick_from_state_receptacle` and
-/// `target_sighting` (docs/agent.md), and the planner's `relaxed_obstacle_dilation` = 2 and
-/// `fallback_from_first_decision` (docs/planning.md).
+/// `visibility_capsule_distance`, `exclude_placed_from_view`, `repick_from_state_receptacle`,
+/// `place_second_with_first` and `target_sighting` (docs/agent.md), and the planner's `relaxed_obstacle_dilation` = 2,
+/// `fallback_from_first_decision` and `avoid_blocked_moves` (docs/planning.md).
 inline void enable_film_plus(agent_config& c) {
   c.planning.stg_window_fallback = true;
   c.planning.relaxed_obstacle_dilation = 2;
@@ -127,6 +136,7 @@ inline void enable_film_plus(agent_config& c) {
   c.visibility_capsule_distance = true;
   c.exclude_placed_from_view = true;
   c.repick_from_state_receptacle = true;
+  c.place_second_with_first = true;
   c.target_sighting = true;
 }
 

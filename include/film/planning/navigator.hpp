@@ -92,6 +92,7 @@ class navigator {
     degree_ = 0;
     wall_goal_.reset();
     relaxed_ = false;
+    blocked_.clear();
     collision_width_ = cfg_.collision_width;
     last_pose_.reset();
     last_action_ = action_kind::stop;
@@ -125,6 +126,7 @@ class navigator {
     if (last_pose_ && last_action_ == action_kind::move_ahead) {
       collision_width_ = next_collision_width(collision_width_, *last_pose_, pose, cfg_);
       collided = mark_collision(*last_pose_, pose, collision_width_, cfg_, coll);
+      if (collided && cfg_.avoid_blocked_moves) remember_blocked_move(*last_pose_, geo);
     }
     visited_[static_cast<std::size_t>(agent.row) * cols_ + static_cast<std::size_t>(agent.col)] = 1;
     ++decisions_;
@@ -193,11 +195,22 @@ class navigator {
         if (std::fabs(std::fabs(rel) - cfg_.turn_threshold_deg) < 1e-9)
           out.action = rel > 0 ? action_kind::rotate_right : action_kind::rotate_left;
       }
+      if (cfg_.avoid_blocked_moves && out.action == action_kind::move_ahead && is_blocked_move(pose, geo)) {
+        const double goal_deg = rad_to_deg(std::atan2(static_cast<double>(stg.goal.row - agent_p.row),
+                                                      static_cast<double>(stg.goal.col - agent_p.col)));
+        out.action = wrap_deg(pose.theta_deg - goal_deg) >= 0 ? action_kind::rotate_right : action_kind::rotate_left;
+        mark_collision(pose, pose, collision_width_, cfg_, coll);
+        ++vetoed_;
+      }
       out.status = fallback || !out.real_goal ? nav_status::unreachable_fallback : nav_status::moving;
     }
     finish(pose, out.action);
     return out;
   }
+
+  /// MoveAheads replaced by a turn since construction because they had been blocked from the same
+  /// cell and heading (planning_config::avoid_blocked_moves).
+  [[nodiscard]] std::size_t vetoed_moves() const noexcept { return vetoed_; }
 
   /// True while the traversable map uses planning_config::relaxed_obstacle_dilation (until the
   /// goal changes).
@@ -225,6 +238,24 @@ class navigator {
   [[nodiscard]] std::size_t skipped_solves() const noexcept { return skipped_; }
 
  private:
+  // A blocked MoveAhead: the agent's cell and its heading in whole degrees in [0, 360).
+  struct blocked_move {
+    cell at;
+    int heading_deg;
+    bool operator==(const blocked_move&) const = default;
+  };
+  [[nodiscard]] static blocked_move blocked_key(const pose2& pose, const grid_geometry& geo) {
+    const int h = static_cast<int>(std::lround(pose.theta_deg)) % 360;
+    return {geo.clamp(geo.to_cell(pose)), h < 0 ? h + 360 : h};
+  }
+  void remember_blocked_move(const pose2& pose, const grid_geometry& geo) {
+    const blocked_move k = blocked_key(pose, geo);
+    if (std::find(blocked_.begin(), blocked_.end(), k) == blocked_.end()) blocked_.push_back(k);
+  }
+  [[nodiscard]] bool is_blocked_move(const pose2& pose, const grid_geometry& geo) const {
+    return std::find(blocked_.begin(), blocked_.end(), blocked_key(pose, geo)) != blocked_.end();
+  }
+
   void finish(const pose2& pose, action_kind a) {
     last_pose_ = pose;
     last_action_ = a;
@@ -434,6 +465,8 @@ class navigator {
   std::vector<std::uint8_t> region_mark_;  // mark_agent_region()
   std::size_t degree_ = 0;
   bool relaxed_ = false;  // planning_config::relaxed_obstacle_dilation in force (until new_goal())
+  std::vector<blocked_move> blocked_;  // planning_config::avoid_blocked_moves: this episode's blocked moves
+  std::size_t vetoed_ = 0;
   std::optional<cell> wall_goal_;
   std::size_t collision_width_ = 5;
   std::optional<pose2> last_pose_;

@@ -78,6 +78,14 @@ struct planning_config {
   /// first frame but unreachable is "reached" where the agent stands: the look-around fails and the
   /// object's region is deleted before the agent ever went toward it. true: §2.7 from the first decision.
   bool fallback_from_first_decision = false;
+  /// Not in FILM (false = FILM). The navigator remembers every MoveAhead that was blocked (agent cell
+  /// and heading) and never issues it again from the same cell and heading: it turns toward the
+  /// short-term goal's side instead (right when the goal is straight ahead) and marks the collision
+  /// strip of that move again (§2.3, current width). The simulator is deterministic, so the repeated
+  /// move would fail again and count toward ALFRED's 10-failure limit; FILM's strips alone do not
+  /// stop it once relaxed_obstacle_dilation has forgotten them, or when the short-term goal lies
+  /// beside a strip.
+  bool avoid_blocked_moves = false;
 
   /// @throws std::invalid_argument naming the first field out of range.
   void validate() const {
