@@ -84,7 +84,8 @@ struct planning_config {
   /// strip of that move again (§2.3, current width). The simulator is deterministic, so the repeated
   /// move would fail again and count toward ALFRED's 10-failure limit; FILM's strips alone do not
   /// stop it once relaxed_obstacle_dilation has forgotten them, or when the short-term goal lies
-  /// beside a strip.
+  /// beside a strip. Not in film+: on valid_seen it turned most collision failures into step-limit
+  /// loops (docs/planning.md).
   bool avoid_blocked_moves = false;
 
   /// @throws std::invalid_argument naming the first field out of range.
