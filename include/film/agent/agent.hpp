@@ -483,9 +483,9 @@ class agent {
                           any = true;
                         });
     first_class_ = any ? cls : no_class;
-    const std::size_t cols = map_.cols();
-    for (std::size_t i = 0; i < first_zone_.size(); ++i)
-      first_zone_[i] = near_set(first_cells_, {static_cast<std::int32_t>(i / cols), static_cast<std::int32_t>(i % cols)});
+    const std::size_t rows = map_.rows(), cols = map_.cols();
+    dilate_square(make_view(static_cast<const std::uint8_t*>(first_cells_.data()), rows, cols),
+                  make_view(first_zone_.data(), rows, cols), 3, morph_ws_);  // the cells and their 8 neighbours
   }
   /// Whether the goal region and target of class `cls` are restricted to the first receptacle now.
   [[nodiscard]] bool restricts_to_first(class_id cls) const noexcept { return restrict_first_ && cls == first_class_; }

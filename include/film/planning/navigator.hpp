@@ -188,17 +188,18 @@ class navigator {
       out.status = nav_status::reached;
     } else {
       out.action = choose_action(agent_p, pose.theta_deg, stg.goal, cfg_);
+      // The heading minus the short-term goal's direction, degrees in (−180, 180] (> 0: goal to the right).
+      const auto relative_goal_deg = [&] {
+        return wrap_deg(pose.theta_deg - rad_to_deg(std::atan2(static_cast<double>(stg.goal.row - agent_p.row),
+                                                               static_cast<double>(stg.goal.col - agent_p.col))));
+      };
       if (cfg_.turn_on_blocked_diagonal && collided && out.action == action_kind::move_ahead && stg.goal != agent_p) {
-        const double goal_deg = rad_to_deg(std::atan2(static_cast<double>(stg.goal.row - agent_p.row),
-                                                      static_cast<double>(stg.goal.col - agent_p.col)));
-        const double rel = wrap_deg(pose.theta_deg - goal_deg);
+        const double rel = relative_goal_deg();
         if (std::fabs(std::fabs(rel) - cfg_.turn_threshold_deg) < 1e-9)
           out.action = rel > 0 ? action_kind::rotate_right : action_kind::rotate_left;
       }
       if (cfg_.avoid_blocked_moves && out.action == action_kind::move_ahead && is_blocked_move(pose, geo)) {
-        const double goal_deg = rad_to_deg(std::atan2(static_cast<double>(stg.goal.row - agent_p.row),
-                                                      static_cast<double>(stg.goal.col - agent_p.col)));
-        out.action = wrap_deg(pose.theta_deg - goal_deg) >= 0 ? action_kind::rotate_right : action_kind::rotate_left;
+        out.action = relative_goal_deg() >= 0 ? action_kind::rotate_right : action_kind::rotate_left;
         mark_collision(pose, pose, collision_width_, cfg_, coll);
         ++vetoed_;
       }
