@@ -126,6 +126,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({8, 16, 32, 64}));
   app.add_flag("--heuristic", opt.heuristic, "FMM*: order by value + weighted straight-line bound to the queries");
   app.add_option("--heuristic-weight", opt.heuristic_weight, "FMM* weight in (0, 1]");
+  app.add_flag("--query-level", opt.complete_query_level,
+               "with --query: go on until every cell up to the queries' largest value is frozen "
+               "(fmm_options::complete_query_level)");
   app.add_flag("--unblock-sources", opt.unblock_sources, "sources on blocked cells become traversable (FILM)");
   app.add_flag("--textbook", textbook, "textbook order-2 rule instead of scikit-fmm's (see fmm_options::skfmm_rule)");
   app.add_flag("--no-field", no_field,

@@ -9,6 +9,9 @@ For each grid (FILM-like rooms 240² ... 4000², an object goal, free space, clu
   exit       film_fmm, untidy queue, early exit at the agent's 11x11 window (what FILM reads), with
              --no-field: the values stay in the workspace, as in FILM's navigator (no H×W copy)
   exit*      the same with the FMM* heuristic (weight 0.5)
+  exit@agent film_fmm, untidy queue, the agent's cell as the only query with --query-level: every cell
+             up to the agent's distance is frozen, which is all FILM's short-term goal compares
+             (planning_config::exit_at_agent_level, the navigator's default; same decisions)
 Times are medians of thread CPU time (the machine is shared; wall time would mostly measure the run
 queue); film_fmm reports its solve time without file I/O (cpu_ms). The agent sits
 about 2 m (40 cells) of path away from the goal, a typical FILM decision distance.
@@ -52,13 +55,13 @@ def film(exe, tmp, args, repeat, frozen=False):
 
 
 def agent_window(m, src, d):
-    """An 11x11 window around a reachable cell about 40 cells (2 m) of path from the goal."""
+    """The agent's cell, about 40 cells (2 m) of path from the goal, and its 11x11 window."""
     reach = np.isfinite(d)
     target = min(40.0, np.nanmax(np.where(reach, d, np.nan)))
     cand = np.argwhere(reach & (np.abs(d - target) < 2.0))
     r, c = cand[len(cand) // 2]
     rr, cc = np.mgrid[max(0, r - 5):min(m.shape[0], r + 6), max(0, c - 5):min(m.shape[1], c + 6)]
-    return np.stack([rr.ravel(), cc.ravel()], 1).astype(np.int32)
+    return np.array([[r, c]], np.int32), np.stack([rr.ravel(), cc.ravel()], 1).astype(np.int32)
 
 
 def main():
@@ -74,8 +77,9 @@ def main():
                   ("free240-centre", *fmm_grids.free(240)), ("free240-corner", *fmm_grids.free(240, True)),
                   ("clutter240", *fmm_grids.random_obstacles(240, 0.3, 0))]
     print(f"# scikit-fmm {skfmm.__version__} vs film_fmm, medians in ms; ratios = skfmm / film")
-    hdr = ("grid", "order", "reached", "skfmm", "skfmm_film", "heap", "untidy", "exit", "exit*",
-           "x heap", "x untidy", "x exit", "x exit*", "ns/cell untidy", "frozen exit", "ns/cell exit")
+    hdr = ("grid", "order", "reached", "skfmm", "skfmm_film", "heap", "untidy", "exit", "exit*", "exit@agent",
+           "x heap", "x untidy", "x exit", "x exit*", "x exit@agent", "ns/cell untidy", "frozen exit",
+           "frozen exit@agent", "ns/cell exit")
     print("| " + " | ".join(hdr) + " |")
     print("|" + "---|" * len(hdr))
     with tempfile.TemporaryDirectory() as tmp:
@@ -98,8 +102,9 @@ def main():
                 t_sk = median_time(plain, rep)
                 t_skf = median_time(film_way, rep)
                 d = np.ma.filled(plain().astype(float), np.inf)
-                q = agent_window(m, src, d)
+                agent, q = agent_window(m, src, d)
                 np.save(os.path.join(tmp, "q.npy"), q)
+                np.save(os.path.join(tmp, "a.npy"), agent)
                 base = ["--mask", "m.npy", "--sources", "s.npy", "--order", str(order), "--unblock-sources"]
                 frep = max(3, rep * 4)
                 t_heap = film(a.film_fmm, tmp, base, frep)
@@ -107,11 +112,13 @@ def main():
                 exit_args = base + ["--queue", "untidy", "--textbook", "--query", "q.npy", "--no-field"]
                 t_exit, n_exit = film(a.film_fmm, tmp, exit_args, frep * 5, frozen=True)
                 t_star = film(a.film_fmm, tmp, exit_args + ["--heuristic"], frep * 5)
+                level_args = base + ["--queue", "untidy", "--textbook", "--query", "a.npy", "--query-level", "--no-field"]
+                t_lev, n_lev = film(a.film_fmm, tmp, level_args, frep * 5, frozen=True)
                 reached = int(np.isfinite(d).sum())
                 row = (name, order, reached, f"{t_sk:.2f}", f"{t_skf:.2f}", f"{t_heap:.3f}", f"{t_unt:.3f}",
-                       f"{t_exit:.3f}", f"{t_star:.3f}", f"{t_sk / t_heap:.1f}", f"{t_sk / t_unt:.1f}",
-                       f"{t_skf / t_exit:.1f}", f"{t_skf / t_star:.1f}", f"{t_unt * 1e6 / reached:.1f}", n_exit,
-                       f"{t_exit * 1e6 / n_exit:.1f}")
+                       f"{t_exit:.3f}", f"{t_star:.3f}", f"{t_lev:.3f}", f"{t_sk / t_heap:.1f}",
+                       f"{t_sk / t_unt:.1f}", f"{t_skf / t_exit:.1f}", f"{t_skf / t_star:.1f}", f"{t_skf / t_lev:.1f}",
+                       f"{t_unt * 1e6 / reached:.1f}", n_exit, n_lev, f"{t_exit * 1e6 / n_exit:.1f}")
                 print("| " + " | ".join(str(x) for x in row) + " |", flush=True)
 
 

@@ -381,6 +381,65 @@ TEST_CASE("fast_marching: untidy early exit and cap stop the full untidy march, 
   }
 }
 
+TEMPLATE_TEST_CASE("fast_marching: complete_query_level freezes exactly the cells up to the queries' level", "[fmm]",
+                   film::binary_heap_queue, film::untidy_queue, film::untidy_linked_queue) {
+  // With one query cell q, the solve must freeze every cell whose full-solve value is not above
+  // u(q), with that value (bit for bit: the march is the full one's prefix), and nothing above
+  // u(q) beyond one bucket of the untidy queues (their pops are ordered by bucket only).
+  using Queue = TestType;
+  const auto seed = film::testing::test_seed(321);
+  INFO("seed " << seed << " (FILM_TEST_SEED)");
+  std::mt19937 g(static_cast<std::mt19937::result_type>(seed));
+  std::uniform_int_distribution<int> pos(0, 59);
+  std::size_t checked = 0, saved = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    grid gr = random_grid(g, 60, 60, 0.08 * (trial % 4), 1 + trial % 4);
+    // The agent's cell and a 9-candidate window around it, as FILM's navigator queries it.
+    const film::cell q{pos(g), pos(g)};
+    gr.free[static_cast<std::size_t>(q.row * 60 + q.col)] = 1;
+    std::vector<film::cell> window;
+    for (int i = -5; i <= 5; i += 5)
+      for (int j = -5; j <= 5; j += 5)
+        if (q.row + i >= 0 && q.row + i < 60 && q.col + j >= 0 && q.col + j < 60) window.push_back({q.row + i, q.col + j});
+    for (int order : {1, 2}) {
+      INFO("trial " << trial << " order " << order << " query (" << q.row << ", " << q.col << ")");
+      film::fmm_options opt;
+      opt.order = order;
+      opt.skfmm_rule = Queue::exact;  // the untidy queues' fast path
+      film::fmm_result full, level, win;
+      const auto a = solve<Queue>(gr, opt, &full);
+      const auto w = solve<Queue>(gr, opt, &win, window);
+      opt.complete_query_level = true;
+      const std::vector<film::cell> qs{q};
+      const auto b = solve<Queue>(gr, opt, &level, qs);
+      const double lq = a[static_cast<std::size_t>(q.row * 60 + q.col)];
+      if (std::isinf(lq)) {
+        REQUIRE(level.status == film::fmm_status::complete);  // the query is never reached
+        continue;
+      }
+      REQUIRE(level.status == film::fmm_status::queries_frozen);
+      double margin = 0.0;  // one bucket of the untidy queues
+      if constexpr (!Queue::exact) margin = 1.0 / static_cast<double>(Queue::buckets_per_step);
+      std::size_t finite = 0;
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        if (!std::isinf(b[i])) {
+          ++finite;
+          REQUIRE(b[i] == a[i]);
+          REQUIRE(b[i] <= lq + margin);
+        } else if (a[i] <= lq) {
+          FAIL("cell " << i << " at " << a[i] << " <= the query's " << lq << " not frozen");
+        }
+      }
+      REQUIRE(finite == level.frozen);
+      ++checked;
+      if (win.status == film::fmm_status::queries_frozen && level.frozen < win.frozen) ++saved;
+    }
+  }
+  INFO(checked << " solves checked; " << saved << " froze fewer cells than the 9-candidate window");
+  CHECK(checked >= 30);
+  CHECK(saved >= checked / 2);
+}
+
 TEMPLATE_TEST_CASE("fast_marching: counts add up for full, early-exit, capped and unblocked solves", "[fmm]",
                    film::binary_heap_queue, film::untidy_queue) {
   // frozen / unreached / blocked are computed without a final pass over the grid; check them

@@ -1,7 +1,7 @@
 // The planner's fast paths against the obviously-correct versions on random maps (seeds printed;
 // FILM_TEST_SEED overrides them): the row-pass traversable map against the composition of the
-// general morphology kernels, and the navigator's distance-field reuse against a fresh FMM solve
-// at every decision. Also: a steady-state decision allocates nothing.
+// general morphology kernels, and the navigator's distance-field reuse and agent-level exit against
+// a fresh FMM solve with the 9 candidates as queries at every decision. Also: a steady-state decision allocates nothing.
 #include <film/planning.hpp>
 
 #include <cmath>
@@ -124,17 +124,22 @@ TEST_CASE("planning: the bounding-box goal map equals the whole-grid reference o
   }
 }
 
-TEST_CASE("planning: field reuse and skipped unreachable solves give the same decisions as fresh solves on random episodes",
+TEST_CASE("planning: field reuse, skipped unreachable solves and the agent-level exit give the same decisions as fresh "
+          "solves on random episodes",
           "[planning][fast]") {
   const std::uint64_t seed = film::testing::test_seed(7);
   INFO("seed " << seed << " (FILM_TEST_SEED)");
   std::mt19937 gen(static_cast<std::mt19937::result_type>(seed));
   std::size_t reuses = 0, solves = 0, skipped = 0;
-  for (int episode = 0; episode < 6; ++episode) {
+  for (int episode = 0; episode < 8; ++episode) {
     world wd(gen, 6 + gen() % 12);
     film::planning_config fast_cfg, slow_cfg;
     fast_cfg.reuse_distance_field = fast_cfg.skip_unreachable_solves = true;
     slow_cfg.reuse_distance_field = slow_cfg.skip_unreachable_solves = false;
+    slow_cfg.exit_at_agent_level = false;  // the 9 candidates (or the window) as queries
+    REQUIRE(fast_cfg.exit_at_agent_level);
+    // FILM's 9 candidates, and the whole window read by film+'s fallback.
+    fast_cfg.stg_window_fallback = slow_cfg.stg_window_fallback = episode % 4 == 3;
     fast_cfg.turn_on_blocked_diagonal = slow_cfg.turn_on_blocked_diagonal = episode % 2 == 1;
     if (episode % 3 == 2) fast_cfg.agent_clearance = slow_cfg.agent_clearance = 0;
     // A short dilation fallback keeps the test quick (each degree is one more solve).

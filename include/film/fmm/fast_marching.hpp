@@ -65,6 +65,14 @@ struct fmm_options {
   /// direction and the test follows the cell's own sign (`d2 <= d1` outside the front, `d2 >= d1`
   /// inside); results then differ from scikit-fmm near such cells. Use false with `untidy_queue`.
   bool skfmm_rule = true;
+  /// Early exit at the queries' level (false: stop as soon as the last query cell freezes). true:
+  /// once every query cell is frozen, go on until every cell whose value is not above the largest
+  /// query value L is frozen (the sublevel set {u ≤ L}), stopping at the first queue entry above L
+  /// (with the untidy queues: the first bucket whose lower edge is above L). A decision that compares
+  /// other cells' values with a query's — FILM's short-term goal compares its 9 candidates with the
+  /// agent's cell — then needs only that cell as query: cells left unfrozen (+inf in the workspace)
+  /// are known to be above L. Not with `heuristic` (its keys are not values).
+  bool complete_query_level = false;
 };
 
 /// One problem for `fast_marching()`. Every view is H×W (the workspace's size) or empty.
@@ -105,6 +113,7 @@ struct fmm_marcher {
   bool heuristic;
   bool skfmm_rule;
   double h_scale = 0.0;  // dx / max speed
+  double level = std::numeric_limits<double>::infinity();  // complete_query_level: stop above this key
   std::int64_t q_rmin = 0, q_rmax = 0, q_cmin = 0, q_cmax = 0;
 
   static constexpr double max_double = std::numeric_limits<double>::max();
@@ -222,6 +231,10 @@ struct fmm_marcher {
       double k = 0.0;
       const std::uint32_t p = q.pop(k);
       const double v = std::fabs(ws.dist_[p]);
+      if (k > level) {  // complete_query_level: every cell up to the queries' level is frozen
+        ws.state_[p] = fmm_far;
+        return fmm_status::queries_frozen;
+      }
       if (v > cap) {
         ws.state_[p] = fmm_far;  // back out of the band; reported as +inf
         return fmm_status::capped;
@@ -246,7 +259,10 @@ struct fmm_marcher {
         if (ws.query_[g] != 0 && --queries_left == 0) done = true;
       }
       frozen += ws.group_.size();
-      if (done) return fmm_status::queries_frozen;
+      if (done) {
+        if (!opt.complete_query_level) return fmm_status::queries_frozen;
+        level = max_value;  // not below any query's value
+      }
       for (std::uint32_t g : ws.group_) {
         for (std::size_t dir = 0; dir < 4; ++dir) {
           const std::size_t n = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(g) + offs[dir]);
@@ -384,6 +400,7 @@ struct fmm_core {
     const double h = m.opt.dx;  // unit speed: one cell edge costs dx
     const double two_h2 = 2.0 * h * h;
     const double cap = m.opt.max_distance;
+    double level = m.level;  // complete_query_level: stop at the first bucket above this
     constexpr bool heuristic = Heuristic;  // a template parameter: no dead row/col arithmetic
     const auto fv = [st, d](std::ptrdiff_t i) noexcept { return st[i] == fmm_frozen ? d[i] : inf; };
     // First order from the smaller frozen neighbour per axis (inf = none): the quadratic's root
@@ -501,6 +518,10 @@ struct fmm_core {
       double k = 0.0;
       const std::uint32_t p = q.pop(k);
       const double vg = d[p];
+      if (k > level) {  // the bucket's lower edge: every cell up to the queries' level is frozen
+        st[p] = fmm_far;
+        return fmm_status::queries_frozen;
+      }
       if (vg > cap) {
         st[p] = fmm_far;  // back out of the band; reported as +inf
         return fmm_status::capped;
@@ -508,8 +529,11 @@ struct fmm_core {
       st[p] = fmm_frozen;
       ++frozen;
       max_value = vg > max_value ? vg : max_value;
-      // queries_left is 0 only without queries (it returns when it reaches 0): no query-mark load then.
-      if (queries_left != 0 && qm[p] != 0 && --queries_left == 0) return fmm_status::queries_frozen;
+      // queries_left is 0 once the queries are done or without queries: no query-mark load then.
+      if (queries_left != 0 && qm[p] != 0 && --queries_left == 0) {
+        if (!m.opt.complete_query_level) return fmm_status::queries_frozen;
+        level = max_value;  // not below any query's value
+      }
       std::int64_t r = 0, c = 0;
       if constexpr (heuristic) {
         r = static_cast<std::int64_t>(p / ws.stride_) - static_cast<std::int64_t>(fmm_border);
@@ -680,6 +704,15 @@ static fmm_result run(const fmm_problem& pb, const fmm_options& opt, fmm_workspa
         ++already;
       }
     }
+    if (queries_left > 0 && already == queries_left && opt.complete_query_level) {
+      // Every query is a source or on the initial front: march up to their level.
+      m.level = 0.0;
+      for (const cell& c : pb.queries) {
+        const std::size_t p = ws.index(static_cast<std::size_t>(c.row), static_cast<std::size_t>(c.col));
+        if (ws.query_[p] == 2) m.level = std::max(m.level, std::fabs(dist[p]));
+      }
+      queries_left = already = 0;
+    }
     if (queries_left > 0 && already == queries_left) {
       res.status = fmm_status::queries_frozen;
     } else if constexpr (!Queue::exact && !Speed && requires(Queue& qq) { qq.commit(qq.cursor()); }) {
@@ -715,6 +748,9 @@ static fmm_result solve(const fmm_problem& problem, const fmm_options& options, 
                   " must be > 0 (+inf = no cap)");
   detail::require(!options.heuristic || (options.heuristic_weight > 0.0 && options.heuristic_weight <= 1.0),
                   "film::fast_marching(): options.heuristic_weight ", options.heuristic_weight, " must be in (0, 1]");
+  detail::require(!options.heuristic || !options.complete_query_level,
+                  "film::fast_marching(): options.complete_query_level cannot be combined with options.heuristic "
+                  "(FMM* keys are not values)");
   detail::require(!options.heuristic || !problem.queries.empty(),
                   "film::fast_marching(): options.heuristic needs query cells (problem.queries is empty)");
   const grid_geometry g(rows, cols, 1.0);

@@ -172,6 +172,8 @@ class basic_untidy_queue : public detail::ring_queue_members<basic_untidy_queue<
   /// False: cells of one bucket come out in arbitrary order (`top_key()` is not provided).
   static constexpr bool exact = false;
   /// The ring spans this many key steps ahead of the current bucket.
+  /// Buckets per key step (the template argument).
+  static constexpr std::size_t buckets_per_step = BucketsPerStep;
   static constexpr std::size_t span_steps = 4;
   /// Number of buckets in the ring (a power of two; one slot stays free behind the current one).
   static constexpr std::size_t ring_size = [] {
@@ -388,6 +390,8 @@ class basic_untidy_array_queue : public detail::ring_queue_members<basic_untidy_
   /// False: cells of one bucket come out in arbitrary order (`top_key()` is not provided).
   static constexpr bool exact = false;
   /// The ring spans this many key steps ahead of the current bucket.
+  /// Buckets per key step (the template argument).
+  static constexpr std::size_t buckets_per_step = BucketsPerStep;
   static constexpr std::size_t span_steps = 4;
   /// Number of buckets in the ring (a power of two; one slot stays free behind the current one).
   static constexpr std::size_t ring_size = basic_untidy_queue<BucketsPerStep>::ring_size;

@@ -325,14 +325,21 @@ class navigator {
   // Solves for the target of build_target() (or reuses the field), returns the agent's distance.
   double solve(cell agent_p) {
     queries_.clear();
-    const auto s = static_cast<std::int32_t>(cfg_.step_size);
-    const std::int32_t q_step = cfg_.stg_window_fallback ? 1 : s;  // the whole window, or the 9 candidates
-    for (std::int32_t i = -s; i <= s; i += q_step)
-      for (std::int32_t j = -s; j <= s; j += q_step) {
-        const cell c{agent_p.row + i, agent_p.col + j};
-        if (c.row >= 0 && c.col >= 0 && static_cast<std::size_t>(c.row) < prow_ && static_cast<std::size_t>(c.col) < pcol_)
-          queries_.push_back(c);
-      }
+    const bool at_level = cfg_.exit_at_agent_level &&
+                          trav_[static_cast<std::size_t>(agent_p.row) * pcol_ + static_cast<std::size_t>(agent_p.col)] != 0;
+    if (at_level) {
+      queries_.push_back(agent_p);  // and every cell up to its level (planning_config::exit_at_agent_level)
+    } else {
+      const auto s = static_cast<std::int32_t>(cfg_.step_size);
+      const std::int32_t q_step = cfg_.stg_window_fallback ? 1 : s;  // the whole window, or the 9 candidates
+      for (std::int32_t i = -s; i <= s; i += q_step)
+        for (std::int32_t j = -s; j <= s; j += q_step) {
+          const cell c{agent_p.row + i, agent_p.col + j};
+          if (c.row >= 0 && c.col >= 0 && static_cast<std::size_t>(c.row) < prow_ &&
+              static_cast<std::size_t>(c.col) < pcol_)
+            queries_.push_back(c);
+        }
+    }
     if (cfg_.reuse_distance_field && field_reusable(agent_p)) {
       ++reuses_;
       return ws_.value(agent_p);
@@ -344,6 +351,7 @@ class navigator {
     fmm_options opt;
     opt.order = cfg_.fmm_order;
     opt.unblock_sources = true;  // FILM's phi[goal] = 0 unmasks goal cells (§2.5)
+    opt.complete_query_level = at_level;
     last_ = fast_marching(pb, opt, ws_);
     ++solves_;
     // What the field in ws_ was computed on (field_reusable() compares the next problem with it).

@@ -57,6 +57,14 @@ struct planning_config {
   /// at or below the candidates' largest distance (FMM values up to a level depend only on cells up
   /// to that level). tests/planning compares decisions with and without it on random episodes.
   bool reuse_distance_field = true;
+  /// Not a FILM rule, a speed-up with identical decisions (on by default): the FMM solve's only query
+  /// is the agent's cell, with `fmm_options::complete_query_level`, instead of the 9 short-term-goal
+  /// candidates (or the whole window with stg_window_fallback). §2.5 compares each candidate with the
+  /// agent's distance d: only candidates at or below d can win or be rejected, and the solve freezes
+  /// exactly those; the others are above d whatever their value. The march stops at the agent's
+  /// level instead of the window's farthest candidate (up to ~7 cells further). With a blocked agent
+  /// cell (agent_clearance = 0) the candidates are queried as before.
+  bool exit_at_agent_level = true;
   /// Not a FILM rule, a speed-up with identical decisions (on by default): while the §2.7 dilation
   /// fallback grows the goal, a degree whose target has no cell in or 4-adjacent to the agent's
   /// 4-connected traversable region is unreachable (the march spreads exactly over 4-connected
