@@ -112,12 +112,17 @@ void bm_window(benchmark::State& state) {
   const film::cell src[] = {rm.goal};
   pb.sources = src;
   std::vector<film::cell> q;
-  for (int i = -5; i <= 5; ++i)
-    for (int j = -5; j <= 5; ++j) q.push_back({rm.agent.row + i, rm.agent.col + j});
+  if (state.range(2) == 2) {
+    q.push_back(rm.agent);  // the navigator's query: the agent's cell, at its level
+  } else {
+    for (int i = -5; i <= 5; ++i)
+      for (int j = -5; j <= 5; ++j) q.push_back({rm.agent.row + i, rm.agent.col + j});
+  }
   pb.queries = q;
   film::fmm_options opt;
   opt.order = static_cast<int>(state.range(1));
-  opt.heuristic = state.range(2) != 0;
+  opt.heuristic = state.range(2) == 1;
+  opt.complete_query_level = state.range(2) == 2;
   opt.skfmm_rule = Queue::exact;
   film::fmm_result res;
   for (auto _ : state) {
@@ -136,12 +141,13 @@ void sizes(benchmark::internal::Benchmark* b) {
       for (long order : {1L, 2L}) b->Args({n, order, pat});
   b->Unit(benchmark::kMillisecond);
 }
-// Args: n, order, heuristic (FMM*); the room pattern.
+// Args: n, order, mode (0: the 11x11 window as queries, 1: the same with FMM*, 2: the agent's cell
+// with complete_query_level, as the navigator solves); the room pattern.
 void window_sizes(benchmark::internal::Benchmark* b) {
-  b->ArgNames({"n", "order", "heuristic"});
+  b->ArgNames({"n", "order", "mode"});
   for (long n : {240L, 480L, 960L, 1920L, 4000L})
     for (long order : {1L, 2L})
-      for (long h : {0L, 1L}) b->Args({n, order, h});
+      for (long mode : {0L, 1L, 2L}) b->Args({n, order, mode});
   b->Unit(benchmark::kMicrosecond);
 }
 
