@@ -386,6 +386,39 @@ TEST_CASE("planning: avoid_blocked_moves never repeats a MoveAhead blocked from 
   CHECK(avoided.second.second != 0);
 }
 
+TEST_CASE("planning: stop_when_blocked_near_goal stops a blocked agent within 0.55 m of a heavily dilated goal",
+          "[planning]") {
+  // A counter (solid block, 0.5 m deep) with the goal on it 2-4 cells behind its front: reachable
+  // only at a heavy goal dilation (degree >= 6: the cross must cross the dilated front), where §2.5
+  // stops at 0.35 m. The agent stands 0.4 m from the goal, facing the counter's front beside it,
+  // and moves ahead; the move is blocked (the next decision sees the same pose). The collision
+  // strip falls on cells the dilated counter already blocks, so the distance does not change.
+  map_fixture m(120);
+  m.wall(40, 80, 70, 80);
+  for (std::size_t r = 58; r < 62; ++r)
+    for (std::size_t c = 72; c < 75; ++c) m.goal[r * 120 + c] = 1;
+  const film::pose2 pose = at({50, 66}, 0.0);
+  const auto decide = [&](bool rule) {
+    film::planning_config cfg;
+    cfg.stop_when_blocked_near_goal = rule;
+    cfg.fallback_from_first_decision = true;  // §2.7's dilation at the first decision already
+    film::navigator<> nav(120, 120, cfg);
+    const film::nav_decision first = nav.next_action(m.obs(), pose, m.g());
+    INFO("first decision: distance " << first.goal_distance_cells << " cells, degree " << nav.dilation_degree());
+    REQUIRE(first.action == film::action_kind::move_ahead);
+    REQUIRE(nav.dilation_degree() >= 6);
+    REQUIRE(first.goal_distance_cells >= 7.0);
+    REQUIRE(first.goal_distance_cells < 11.0);
+    return nav.next_action(m.obs(), pose, m.g());  // blocked: the pose did not change
+  };
+  const film::nav_decision film_rule = decide(false), rule = decide(true);
+  CHECK(film_rule.action == film::action_kind::move_ahead);  // FILM bumps again
+  CHECK(film_rule.status != film::nav_status::reached);
+  CHECK(rule.action == film::action_kind::stop);
+  CHECK(rule.status == film::nav_status::reached);
+  CHECK(rule.goal_distance_cells == film_rule.goal_distance_cells);
+}
+
 TEST_CASE("planning: bad configuration and shapes throw", "[planning][errors]") {
   using Catch::Matchers::Contains;
   film::planning_config cfg;

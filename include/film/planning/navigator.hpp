@@ -180,7 +180,11 @@ class navigator {
     out.real_goal = !wall_goal_.has_value();
     // §2.5: short-term goal over the distance field (unreachable = field max + 1, as FILM fills it).
     const double fill = last_.max_value + 1.0;
-    const stg_result stg = short_term_goal([&](cell c) { return ws_.value(c); }, agent_p, degree_, fill, cfg_);
+    stg_result stg = short_term_goal([&](cell c) { return ws_.value(c); }, agent_p, degree_, fill, cfg_);
+    // Not in FILM (planning_config::stop_when_blocked_near_goal): blocked within the unreduced stop distance.
+    if (cfg_.stop_when_blocked_near_goal && collided && !stg.stop && found && out.real_goal &&
+        d_agent < stop_threshold_cells(0, cfg_))
+      stg.stop = true;
     out.goal_distance_cells = d_agent;
     out.short_term_goal = {stg.goal.row - p, stg.goal.col - p};
     if (stg.stop) {

@@ -95,6 +95,13 @@ struct planning_config {
   /// beside a strip. Not in film+: on valid_seen it turned most collision failures into step-limit
   /// loops (docs/planning.md).
   bool avoid_blocked_moves = false;
+  /// Not in FILM (false = FILM). Under heavy goal dilation (degree ≥ heavy_dilation_degree) §2.5
+  /// stops only 0.35 m from the dilated goal. Next to a counter or sink the agent often cannot get
+  /// that close: it stands 0.35–0.55 m away, the short-term goal is a goal cell straight ahead (goal
+  /// cells are unblocked, so the collision strip cannot divert it) and the same MoveAhead is blocked
+  /// until ALFRED's 10-failure limit ends the episode (docs/agent.md, ninth session). true: after a
+  /// blocked MoveAhead toward a found object, the stop test uses the unreduced stop_distance_m.
+  bool stop_when_blocked_near_goal = false;
 
   /// @throws std::invalid_argument naming the first field out of range.
   void validate() const {
