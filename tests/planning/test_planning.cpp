@@ -419,6 +419,52 @@ TEST_CASE("planning: stop_when_blocked_near_goal stops a blocked agent within 0.
   CHECK(rule.goal_distance_cells == film_rule.goal_distance_cells);
 }
 
+TEST_CASE("planning: square_goal_fallback reaches a goal that lies diagonally from the agent's region", "[planning]") {
+  // Everything is obstacle except the agent's room (rows and cols 10-49); the object sits at
+  // (75, 75), diagonally beyond the room's corner. FILM's cross (rows and columns through the
+  // goal) never touches the room at any degree, so FILM falls back to a wall goal; a square
+  // around the object touches it from half-width ~28 (the corner at Chebyshev distance 25, plus
+  // the obstacle dilation).
+  map_fixture m(120);
+  m.wall(0, 120, 0, 120);
+  for (std::size_t r = 10; r < 50; ++r)
+    for (std::size_t c = 10; c < 50; ++c) m.obstacle[r * 120 + c] = 0.0f;
+  for (std::size_t r = 74; r < 77; ++r)
+    for (std::size_t c = 74; c < 77; ++c) m.goal[r * 120 + c] = 1;
+  const film::pose2 start = at({25, 25}, 0.0);
+  film::planning_config cfg;
+  cfg.fallback_from_first_decision = true;
+  film::navigator<> film_rule(120, 120, cfg);
+  const film::nav_decision a = film_rule.next_action(m.obs(), start, m.g());
+  CHECK(a.status == film::nav_status::unreachable_fallback);
+  CHECK_FALSE(a.real_goal);  // a wall goal
+  CHECK(film_rule.wall_goal().has_value());
+  CHECK(film_rule.square_goal() == 0);
+
+  cfg.square_goal_fallback = 36;
+  film::navigator<> nav(120, 120, cfg);
+  const film::nav_decision b = nav.next_action(m.obs(), start, m.g());
+  INFO("square half-width " << nav.square_goal() << ", distance " << b.goal_distance_cells);
+  CHECK(b.real_goal);
+  CHECK_FALSE(nav.wall_goal().has_value());
+  CHECK(std::isfinite(b.goal_distance_cells));
+  CHECK(nav.square_goal() >= 25);
+  CHECK(nav.square_goal() <= 36);
+  // Driving there stops at the heavy-dilation distance (7 cells) from the square, next to the corner.
+  film::pose2 end;
+  const std::size_t k = nav.square_goal();
+  const int steps = drive(nav, m, std::vector<std::uint8_t>(m.obstacle.begin(), m.obstacle.end()), start, 200, &end);
+  REQUIRE(steps > 0);
+  const double er = end.y_m / 0.05, ec = end.x_m / 0.05;
+  const double cheb = std::max(std::fabs(er - 75.5), std::fabs(ec - 75.5));
+  CHECK(cheb <= static_cast<double>(k) + 1.5 + 7.0 + 2.0);  // square edge + goal extent + stop distance + cell rounding
+  CHECK(er < 50.0);
+  CHECK(ec < 50.0);
+  // A new goal forgets the square.
+  nav.new_goal();
+  CHECK(nav.square_goal() == 0);
+}
+
 TEST_CASE("planning: bad configuration and shapes throw", "[planning][errors]") {
   using Catch::Matchers::Contains;
   film::planning_config cfg;

@@ -126,11 +126,12 @@ namespace presets {
 /// (docs/planning.md), the automaton's `waive_centring_after_failed_side_steps` = 2 (docs/subtask.md),
 /// `visibility_capsule_distance`, `exclude_placed_from_view`, `repick_from_state_receptacle`,
 /// `place_second_with_first` and `target_sighting` (docs/agent.md), and the planner's
-/// `relaxed_obstacle_dilation` = 2, `fallback_from_first_decision` and `stop_when_blocked_near_goal`
-/// (docs/planning.md; not its `avoid_blocked_moves`, measured without gain).
+/// `relaxed_obstacle_dilation` = 2, `fallback_from_first_decision`, `stop_when_blocked_near_goal` and
+/// `square_goal_fallback` = 18 (docs/planning.md; not its `avoid_blocked_moves`, measured without gain).
 inline void enable_film_plus(agent_config& c) {
   c.planning.stg_window_fallback = true;
   c.planning.stop_when_blocked_near_goal = true;
+  c.planning.square_goal_fallback = 18;  // 0.9 m; 30 gave the same full split (docs/agent.md)
   c.planning.relaxed_obstacle_dilation = 2;
   c.planning.fallback_from_first_decision = true;
   c.planning.turn_on_blocked_diagonal = true;

@@ -90,6 +90,7 @@ class navigator {
     std::fill(collision_.begin(), collision_.end(), std::uint8_t{0});
     std::fill(visited_.begin(), visited_.end(), std::uint8_t{0});
     degree_ = 0;
+    square_ = 0;
     wall_goal_.reset();
     relaxed_ = false;
     blocked_.clear();
@@ -104,6 +105,7 @@ class navigator {
   /// (planning_config::relaxed_obstacle_dilation).
   void new_goal() noexcept {
     degree_ = 0;
+    square_ = 0;
     wall_goal_.reset();
     relaxed_ = false;
   }
@@ -170,6 +172,8 @@ class navigator {
           d_agent = solve_target(found, agent_p);
           if (!std::isfinite(d_agent)) d_agent = grow_goal_dilation(found, agent_p);
         }
+        // Not in FILM (planning_config::square_goal_fallback): a square around the found region.
+        if (!std::isfinite(d_agent) && found && cfg_.square_goal_fallback > 0) d_agent = grow_square_goal(agent_p);
       }
       if (!std::isfinite(d_agent)) {
         degree_ = 0;
@@ -180,7 +184,7 @@ class navigator {
     out.real_goal = !wall_goal_.has_value();
     // §2.5: short-term goal over the distance field (unreachable = field max + 1, as FILM fills it).
     const double fill = last_.max_value + 1.0;
-    stg_result stg = short_term_goal([&](cell c) { return ws_.value(c); }, agent_p, degree_, fill, cfg_);
+    stg_result stg = short_term_goal([&](cell c) { return ws_.value(c); }, agent_p, stop_degree(), fill, cfg_);
     // Not in FILM (planning_config::stop_when_blocked_near_goal): blocked within the unreduced stop distance.
     if (cfg_.stop_when_blocked_near_goal && collided && !stg.stop && found && out.real_goal &&
         d_agent < stop_threshold_cells(0, cfg_))
@@ -222,6 +226,9 @@ class navigator {
   [[nodiscard]] bool relaxed() const noexcept { return relaxed_; }
   /// Current goal dilation degree (FILM_SPEC §2.7).
   [[nodiscard]] std::size_t dilation_degree() const noexcept { return degree_; }
+  /// Half-width of the square around the found region that replaced the cross (cells; 0 = none,
+  /// planning_config::square_goal_fallback).
+  [[nodiscard]] std::size_t square_goal() const noexcept { return square_; }
   /// The wall goal in map cells, if one replaces the goal (FILM_SPEC §2.7).
   [[nodiscard]] std::optional<cell> wall_goal() const noexcept {
     if (!wall_goal_) return std::nullopt;
@@ -285,6 +292,7 @@ class navigator {
     const bool skip = cfg_.skip_unreachable_solves && trav_[ai] != 0;
     if (skip) mark_agent_region(agent_p);
     double d_agent = std::numeric_limits<double>::infinity();
+    if (square_ > 0) return d_agent;  // the cross failed already (planning_config::square_goal_fallback)
     while (!std::isfinite(d_agent) && degree_ + 1 < cfg_.max_goal_dilation) {
       ++degree_;
       build_target(found);
@@ -294,6 +302,31 @@ class navigator {
       }
       d_agent = solve(agent_p);
     }
+    return d_agent;
+  }
+
+  // The degree of §2.5's stop test: a square target counts as a heavy dilation.
+  [[nodiscard]] std::size_t stop_degree() const noexcept {
+    return square_ > 0 ? std::max(degree_, cfg_.heavy_dilation_degree) : degree_;
+  }
+
+  // planning_config::square_goal_fallback: grows the square around the found region from the
+  // current half-width until the agent can reach it; returns the agent's distance (+inf = none).
+  double grow_square_goal(cell agent_p) {
+    const std::size_t ai = static_cast<std::size_t>(agent_p.row) * pcol_ + static_cast<std::size_t>(agent_p.col);
+    const bool skip = cfg_.skip_unreachable_solves && trav_[ai] != 0;
+    if (skip) mark_agent_region(agent_p);
+    double d_agent = std::numeric_limits<double>::infinity();
+    while (!std::isfinite(d_agent) && square_ < cfg_.square_goal_fallback) {
+      ++square_;
+      build_target(true);
+      if (skip && !target_touches_region()) {
+        ++skipped_;
+        continue;
+      }
+      d_agent = solve(agent_p);
+    }
+    if (!std::isfinite(d_agent)) square_ = 0;  // FILM's wall goal follows
     return d_agent;
   }
 
@@ -310,6 +343,9 @@ class navigator {
     if (wall_goal_ && !found) {
       std::fill(target_.begin(), target_.end(), std::uint8_t{0});
       target(static_cast<std::size_t>(wall_goal_->row), static_cast<std::size_t>(wall_goal_->col)) = 1;
+    } else if (square_ > 0 && found) {  // planning_config::square_goal_fallback
+      dilate_square(make_view(static_cast<const std::uint8_t*>(goal_pad_.data()), prow_, pcol_), target, 2 * square_ + 1,
+                    mws_);
     } else {
       (void)goal_map(make_view(static_cast<const std::uint8_t*>(goal_pad_.data()), prow_, pcol_), degree_, found, cfg_,
                      target, gws_, mws_);
@@ -477,6 +513,7 @@ class navigator {
   std::size_t solves_ = 0, reuses_ = 0, skipped_ = 0;
   std::vector<std::uint8_t> region_mark_;  // mark_agent_region()
   std::size_t degree_ = 0;
+  std::size_t square_ = 0;  // planning_config::square_goal_fallback: the square's half-width (0 = FILM's cross)
   bool relaxed_ = false;  // planning_config::relaxed_obstacle_dilation in force (until new_goal())
   std::vector<blocked_move> blocked_;  // planning_config::avoid_blocked_moves: this episode's blocked moves
   std::size_t vetoed_ = 0;

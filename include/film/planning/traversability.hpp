@@ -102,6 +102,15 @@ struct planning_config {
   /// until ALFRED's 10-failure limit ends the episode (docs/agent.md, ninth session). true: after a
   /// blocked MoveAhead toward a found object, the stop test uses the unreduced stop_distance_m.
   bool stop_when_blocked_near_goal = false;
+  /// Not in FILM (0 = off, FILM). §2.7 grows a *cross* around the goal's centres: its arms run
+  /// along rows and columns only, so a found object whose reachable approach lies diagonally from it
+  /// (a microwave in a counter corner, seen across the counter) stays unreachable at every degree and
+  /// FILM wanders wall goals until the step limit (docs/agent.md, ninth session). With k > 0, when the
+  /// cross fails up to max_goal_dilation (and the relaxed map, if on, fails too), the target becomes
+  /// the found region dilated by a square of half-width 1, 2, … k cells, the first that the agent can
+  /// reach; it is kept until the goal changes. The stop test is then the heavy-dilation one (§2.5),
+  /// so the agent stops up to k · cell + 0.35 m from the object. FILM's wall goal follows if none is.
+  std::size_t square_goal_fallback = 0;
 
   /// @throws std::invalid_argument naming the first field out of range.
   void validate() const {
