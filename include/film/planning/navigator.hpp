@@ -286,15 +286,29 @@ class navigator {
   // §2.7: grows the goal dilation degree until the agent can reach the target or the degree reaches
   // max_goal_dilation; returns the agent's distance (+inf = still unreachable).
   double grow_goal_dilation(bool found, cell agent_p) {
-    // A degree whose target does not touch the agent's 4-connected region cannot be reachable:
-    // skip its solve (planning_config::skip_unreachable_solves; a blocked agent cell solves all).
+    if (square_ > 0) return std::numeric_limits<double>::infinity();  // the cross failed already
+    return grow_target(degree_, cfg_.max_goal_dilation > 0 ? cfg_.max_goal_dilation - 1 : 0, found, agent_p);
+  }
+
+  // planning_config::square_goal_fallback: grows the square around the found region from the
+  // current half-width until the agent can reach it; returns the agent's distance (+inf = none).
+  double grow_square_goal(cell agent_p) {
+    const double d_agent = grow_target(square_, cfg_.square_goal_fallback, true, agent_p);
+    if (!std::isfinite(d_agent)) square_ = 0;  // FILM's wall goal follows
+    return d_agent;
+  }
+
+  // Increments `step` (the dilation degree or the square's half-width) up to `limit` until the agent
+  // can reach build_target()'s target; returns the agent's distance (+inf = still unreachable). A
+  // target that does not touch the agent's 4-connected region cannot be reachable, so its solve is
+  // skipped (planning_config::skip_unreachable_solves; a blocked agent cell solves every step).
+  double grow_target(std::size_t& step, std::size_t limit, bool found, cell agent_p) {
     const std::size_t ai = static_cast<std::size_t>(agent_p.row) * pcol_ + static_cast<std::size_t>(agent_p.col);
     const bool skip = cfg_.skip_unreachable_solves && trav_[ai] != 0;
     if (skip) mark_agent_region(agent_p);
     double d_agent = std::numeric_limits<double>::infinity();
-    if (square_ > 0) return d_agent;  // the cross failed already (planning_config::square_goal_fallback)
-    while (!std::isfinite(d_agent) && degree_ + 1 < cfg_.max_goal_dilation) {
-      ++degree_;
+    while (!std::isfinite(d_agent) && step < limit) {
+      ++step;
       build_target(found);
       if (skip && !target_touches_region()) {
         ++skipped_;
@@ -308,26 +322,6 @@ class navigator {
   // The degree of §2.5's stop test: a square target counts as a heavy dilation.
   [[nodiscard]] std::size_t stop_degree() const noexcept {
     return square_ > 0 ? std::max(degree_, cfg_.heavy_dilation_degree) : degree_;
-  }
-
-  // planning_config::square_goal_fallback: grows the square around the found region from the
-  // current half-width until the agent can reach it; returns the agent's distance (+inf = none).
-  double grow_square_goal(cell agent_p) {
-    const std::size_t ai = static_cast<std::size_t>(agent_p.row) * pcol_ + static_cast<std::size_t>(agent_p.col);
-    const bool skip = cfg_.skip_unreachable_solves && trav_[ai] != 0;
-    if (skip) mark_agent_region(agent_p);
-    double d_agent = std::numeric_limits<double>::infinity();
-    while (!std::isfinite(d_agent) && square_ < cfg_.square_goal_fallback) {
-      ++square_;
-      build_target(true);
-      if (skip && !target_touches_region()) {
-        ++skipped_;
-        continue;
-      }
-      d_agent = solve(agent_p);
-    }
-    if (!std::isfinite(d_agent)) square_ = 0;  // FILM's wall goal follows
-    return d_agent;
   }
 
   // Builds the FMM target (goal map or wall goal), solves with early exit at the 9 candidates of
