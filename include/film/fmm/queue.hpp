@@ -171,9 +171,9 @@ class basic_untidy_queue : public detail::ring_queue_members<basic_untidy_queue<
  public:
   /// False: cells of one bucket come out in arbitrary order (`top_key()` is not provided).
   static constexpr bool exact = false;
-  /// The ring spans this many key steps ahead of the current bucket.
   /// Buckets per key step (the template argument).
   static constexpr std::size_t buckets_per_step = BucketsPerStep;
+  /// The ring spans this many key steps ahead of the current bucket.
   static constexpr std::size_t span_steps = 4;
   /// Number of buckets in the ring (a power of two; one slot stays free behind the current one).
   static constexpr std::size_t ring_size = [] {
@@ -389,9 +389,9 @@ class basic_untidy_array_queue : public detail::ring_queue_members<basic_untidy_
  public:
   /// False: cells of one bucket come out in arbitrary order (`top_key()` is not provided).
   static constexpr bool exact = false;
-  /// The ring spans this many key steps ahead of the current bucket.
   /// Buckets per key step (the template argument).
   static constexpr std::size_t buckets_per_step = BucketsPerStep;
+  /// The ring spans this many key steps ahead of the current bucket.
   static constexpr std::size_t span_steps = 4;
   /// Number of buckets in the ring (a power of two; one slot stays free behind the current one).
   static constexpr std::size_t ring_size = basic_untidy_queue<BucketsPerStep>::ring_size;

@@ -324,8 +324,8 @@ class navigator {
     return square_ > 0 ? std::max(degree_, cfg_.heavy_dilation_degree) : degree_;
   }
 
-  // Builds the FMM target (goal map or wall goal), solves with early exit at the 9 candidates of
-  // the agent's window, returns the distance at the agent (+inf = unreachable).
+  // Builds the FMM target (goal map, square or wall goal), solves with early exit at the agent's
+  // level (or at the short-term-goal candidates), returns the distance at the agent (+inf = unreachable).
   double solve_target(bool found, cell agent_p) {
     build_target(found);
     return solve(agent_p);

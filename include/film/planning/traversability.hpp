@@ -49,7 +49,7 @@ struct planning_config {
   /// agent's own cell and the stop test fails (the path leaves the 0.25 m lattice through a gap
   /// between candidates), the cell of lowest distance in the whole (2·step+1)² window becomes the
   /// short-term goal. FILM keeps the agent's cell as the goal, which makes the action rule turn to
-  /// heading 0° and can loop (docs/planning.md). The navigator then queries the whole window.
+  /// heading 0° and can loop (docs/planning.md). With exit_at_agent_level off the navigator then queries the whole window.
   bool stg_window_fallback = false;
   /// Not a FILM rule, a speed-up with identical decisions (on by default): `navigator` keeps the last
   /// distance field and reuses it when the FMM target is the same, the short-term-goal candidates were
