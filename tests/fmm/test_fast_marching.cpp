@@ -438,6 +438,20 @@ TEMPLATE_TEST_CASE("fast_marching: complete_query_level freezes exactly the cell
   INFO(checked << " solves checked; " << saved << " froze fewer cells than the 9-candidate window");
   CHECK(checked >= 30);
   CHECK(saved >= checked / 2);
+  // A query on a source (the agent standing on its goal): the level is 0, so only the sources freeze.
+  grid gr = random_grid(g, 40, 40, 0.1, 4);
+  std::vector<film::cell> distinct = gr.sources;
+  std::sort(distinct.begin(), distinct.end(), [](film::cell a, film::cell b) { return std::pair{a.row, a.col} < std::pair{b.row, b.col}; });
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  film::fmm_options opt;
+  opt.skfmm_rule = Queue::exact;
+  opt.complete_query_level = true;
+  film::fmm_result on_source;
+  const std::vector<film::cell> qs{gr.sources[0]};
+  const auto b = solve<Queue>(gr, opt, &on_source, qs);
+  REQUIRE(on_source.status == film::fmm_status::queries_frozen);
+  REQUIRE(on_source.frozen == distinct.size());
+  for (double v : b) REQUIRE((v == 0.0 || std::isinf(v)));
 }
 
 TEMPLATE_TEST_CASE("fast_marching: counts add up for full, early-exit, capped and unblocked solves", "[fmm]",

@@ -697,20 +697,17 @@ static fmm_result run(const fmm_problem& pb, const fmm_options& opt, fmm_workspa
     double max_value = 0.0;
     // Queries that are sources are already final.
     std::size_t already = 0;
+    double already_level = 0.0;  // the largest |value| among them
     for (const cell& c : pb.queries) {
       const std::size_t p = ws.index(static_cast<std::size_t>(c.row), static_cast<std::size_t>(c.col));
       if (ws.query_[p] == 1 && st[p] == fmm_frozen) {
         ws.query_[p] = 2;  // counted once
         ++already;
+        already_level = std::max(already_level, std::fabs(dist[p]));
       }
     }
     if (queries_left > 0 && already == queries_left && opt.complete_query_level) {
-      // Every query is a source or on the initial front: march up to their level.
-      m.level = 0.0;
-      for (const cell& c : pb.queries) {
-        const std::size_t p = ws.index(static_cast<std::size_t>(c.row), static_cast<std::size_t>(c.col));
-        if (ws.query_[p] == 2) m.level = std::max(m.level, std::fabs(dist[p]));
-      }
+      m.level = already_level;  // every query is a source or on the initial front: march up to their level
       queries_left = already = 0;
     }
     if (queries_left > 0 && already == queries_left) {
