@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
   app.add_option("--speed", speed_path, "H×W float64/float32 speed (> 0; 0 = blocked): travel time");
   app.add_option("--sources", sources_path, "K×2 int32 source cells (row, col)");
   app.add_option("--phi", phi_path, "H×W float64 level set: signed distance to its zero contour");
-  app.add_option("--query", query_path, "K×2 int32 query cells: stop once they are all frozen");
+  CLI::Option* query_opt = app.add_option("--query", query_path, "K×2 int32 query cells: stop once they are all frozen");
   app.add_option("--out", out_path, "output H×W float64 .npy (+inf = not reached)");
   app.add_option("--order", opt.order, "upwind order, 1 or 2")->check(CLI::IsMember({1, 2}));
   app.add_option("--dx", opt.dx, "cell edge length");
@@ -128,7 +128,8 @@ int main(int argc, char** argv) {
   app.add_option("--heuristic-weight", opt.heuristic_weight, "FMM* weight in (0, 1]");
   app.add_flag("--query-level", opt.complete_query_level,
                "with --query: go on until every cell up to the queries' largest value is frozen "
-               "(fmm_options::complete_query_level)");
+               "(fmm_options::complete_query_level)")
+      ->needs(query_opt);
   app.add_flag("--unblock-sources", opt.unblock_sources, "sources on blocked cells become traversable (FILM)");
   app.add_flag("--textbook", textbook, "textbook order-2 rule instead of scikit-fmm's (see fmm_options::skfmm_rule)");
   app.add_flag("--no-field", no_field,

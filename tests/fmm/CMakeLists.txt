@@ -7,3 +7,11 @@ if(TARGET film_fmm AND FILM_PYTHON)
            COMMAND ${FILM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/skfmm_oracle.py --film-fmm $<TARGET_FILE:film_fmm>)
   set_tests_properties(film_fmm_skfmm_oracle PROPERTIES LABELS peer SKIP_RETURN_CODE 77)
 endif()
+
+# --query-level without --query is a usage error (exit != 0, CLI11 names the missing option).
+if(TARGET film_fmm)
+  add_test(NAME "film_fmm: --query-level needs --query"
+           COMMAND film_fmm --mask none.npy --sources none.npy --query-level)
+  set_tests_properties("film_fmm: --query-level needs --query"
+                       PROPERTIES LABELS "unit;tool" PASS_REGULAR_EXPRESSION "--query-level requires --query")
+endif()
