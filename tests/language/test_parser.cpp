@@ -363,6 +363,48 @@ TEST_CASE("parser: joint decoding equals the brute-force reference", "[language]
   }
 }
 
+TEST_CASE("parser: the n best parses are the reference ranking's first n", "[language][parser]") {
+  const auto& p = shipped();
+  const std::uint64_t seed = film::testing::test_seed(17);
+  INFO("seed " << seed);
+  std::mt19937 gen(static_cast<std::uint32_t>(seed));
+  film::parser_workspace ws, ws1;
+  const std::vector<std::string> steps{"walk to the fridge", "take the apple out", "put the apple on the counter"};
+  for (int n = 0; n < 8; ++n) {
+    const std::string s = random_sentence(gen, 9);
+    const std::span<const std::string> st = n % 2 == 0 ? std::span<const std::string>{} : std::span<const std::string>{steps};
+    INFO("sentence '" << s << "', " << st.size() << " steps");
+    const auto best = p.parse_n_best(s, st, 12, ws);
+    const auto ref = film::testing::reference_ranking(p, s, st);
+    REQUIRE(best.size() == 12);
+    const auto one = p.parse(s, st, ws1);
+    CHECK(best.front() == one);
+    CHECK(best.front().confidence == one.confidence);
+    double total = 0;
+    for (std::size_t r = 0; r < best.size(); ++r) {
+      INFO("rank " << r);
+      CHECK(film::check_instruction(best[r]) == film::instruction_error::ok);
+      for (std::size_t q = 0; q < r; ++q) CHECK_FALSE(best[q] == best[r]);
+      // Same tuple as the reference at this rank, or one whose score ties it to float rounding.
+      const auto it = std::find_if(ref.begin(), ref.end(), [&](const auto& e) {
+        auto x = e.x;
+        x.confidence = best[r].confidence;
+        return x == best[r];
+      });
+      REQUIRE(it != ref.end());
+      CHECK_THAT(it->score, Catch::Matchers::WithinAbs(ref[r].score, 1e-4));
+      CHECK_THAT(best[r].confidence, Catch::Matchers::WithinRel(it->x.confidence, 1e-3));
+      if (r > 0) CHECK(best[r].confidence <= best[r - 1].confidence);
+      total += best[r].confidence;
+    }
+    CHECK(total <= 1.0 + 1e-9);
+  }
+  CHECK(p.parse_n_best("put an apple in the fridge", {}, 0, ws).empty());
+  CHECK(p.parse_n_best("", {}, 100000, ws).size() == p.valid_tuple_count());
+  film::statistical_parser empty;
+  CHECK_THROWS_AS(empty.parse_n_best("x", {}, 3, ws), std::logic_error);
+}
+
 TEST_CASE("parser: unusual text gets a valid low-confidence parse, never an error", "[language][parser]") {
   auto p = shipped();
   const std::uint64_t seed = film::testing::test_seed(11);

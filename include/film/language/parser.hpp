@@ -115,6 +115,8 @@ struct parser_workspace {
   std::string goal_step_text;             ///< a step text scored by the goal model
   std::vector<float> goal_step_scores;    ///< the goal model's score blocks of `goal_step_text`
   std::vector<float> goal_step_pool;      ///< per label, the maximum over the steps of `goal_step_scores`
+  std::vector<float> tuple_scores;        ///< parse_n_best(): the score of every valid tuple
+  std::vector<std::uint32_t> tuple_order; ///< parse_n_best(): valid tuples, best first
 };
 
 /// Step texts the goal model itself scores in parse(goal, steps) (statistical_parser::set_goal_step_weights()).
@@ -246,6 +248,19 @@ class statistical_parser {
   /// As parse(goal, steps, ws) with the parser's internal workspace (needs exclusive access).
   [[nodiscard]] parsed_instruction parse(std::string_view goal, std::span<const std::string> steps) {
     return parse(goal, steps, ws_);
+  }
+
+  /// The `k` most probable valid parses of a goal sentence (with its step-by-step instructions, as
+  /// parse(goal, steps, ws); `steps` may be empty), best first, each with its probability among all
+  /// valid tuples as `confidence`. The first equals parse(goal, steps, ws). Fewer than `k` when fewer
+  /// tuples are valid. For callers that weigh the parse against other evidence (e.g. which classes
+  /// an agent has seen in the scene) or want the alternatives of an unsure parse.
+  /// @throws std::logic_error when the parser is empty.
+  [[nodiscard]] std::vector<parsed_instruction> parse_n_best(std::string_view goal, std::span<const std::string> steps, std::size_t k,
+                                                             parser_workspace& ws) const {
+    if (empty()) detail::raise<std::logic_error>("film::statistical_parser::parse_n_best(): no model loaded");
+    field_log_probabilities(goal, steps, ws);
+    return decode_n_best(ws.scores, k, ws);
   }
 
   /// True when the parser has a step model (parse(goal, steps) then uses the steps).
@@ -904,6 +919,53 @@ class statistical_parser {
         for (std::size_t f = 0; f < parser_field_count; ++f) v -= std::log(marginal[f][tuples_[f][i]]);
       tuple_bonus_[i] = static_cast<float>(prior_.weight * v);
     }
+  }
+
+  // Score of valid tuple i under the score blocks `s` (the sum decode() maximises).
+  [[nodiscard]] float tuple_score(const std::vector<float>& s, std::size_t ti, std::size_t i) const noexcept {
+    const float* b = s.data() + static_cast<std::size_t>(labels_[0][ti]) * offset_.back();
+    return b[offset_[0] + ti] + b[offset_[1] + tuples_[1][i]] + b[offset_[2] + tuples_[2][i]] + b[offset_[3] + tuples_[3][i]] +
+           b[offset_[4] + tuples_[4][i]] + b[offset_[5] + tuples_[5][i]] + tuple_bonus_[i];
+  }
+
+  [[nodiscard]] parsed_instruction tuple_at(std::size_t i, double probability) const {
+    parsed_instruction out;
+    out.type = static_cast<task_type>(labels_[0][tuples_[0][i]]);
+    out.object_target = labels_[1][tuples_[1][i]];
+    out.parent_target = labels_[2][tuples_[2][i]];
+    out.mrecep_target = labels_[3][tuples_[3][i]];
+    out.toggle_target = labels_[4][tuples_[4][i]];
+    out.object_sliced = labels_[5][tuples_[5][i]] != 0;
+    out.confidence = probability;
+    return out;
+  }
+
+  // The k best valid tuples by score (ties: lower tuple index first, as decode()), with their
+  // softmax probabilities among all valid tuples.
+  [[nodiscard]] std::vector<parsed_instruction> decode_n_best(const std::vector<float>& s, std::size_t k, parser_workspace& ws) const {
+    const std::size_t n = tuples_[0].size();
+    ws.tuple_scores.resize(n);
+    for (std::size_t ti = 0; ti < labels_[0].size(); ++ti)
+      for (std::size_t i = type_begin_[ti]; i < type_begin_[ti + 1]; ++i) ws.tuple_scores[i] = tuple_score(s, ti, i);
+    ws.tuple_order.resize(n);
+    for (std::size_t i = 0; i < n; ++i) ws.tuple_order[i] = static_cast<std::uint32_t>(i);
+    k = std::min(k, n);
+    const auto better = [&](std::uint32_t a, std::uint32_t b) {
+      return ws.tuple_scores[a] > ws.tuple_scores[b] || (ws.tuple_scores[a] == ws.tuple_scores[b] && a < b);
+    };
+    std::partial_sort(ws.tuple_order.begin(), ws.tuple_order.begin() + static_cast<std::ptrdiff_t>(k), ws.tuple_order.end(), better);
+    std::vector<parsed_instruction> out;
+    if (k == 0) return out;
+    const float top = ws.tuple_scores[ws.tuple_order[0]];
+    double sum = 0.0;
+    for (const float v : ws.tuple_scores)
+      if (v - top > -30.0f) sum += std::exp(static_cast<double>(v - top));
+    out.reserve(k);
+    for (std::size_t r = 0; r < k; ++r) {
+      const std::uint32_t i = ws.tuple_order[r];
+      out.push_back(tuple_at(i, std::exp(static_cast<double>(ws.tuple_scores[i] - top)) / sum));
+    }
+    return out;
   }
 
   // Joint argmax over the valid tuples; confidence = softmax probability of the best one.
