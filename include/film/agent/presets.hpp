@@ -131,7 +131,7 @@ namespace presets {
 inline void enable_film_plus(agent_config& c) {
   c.planning.stg_window_fallback = true;
   c.planning.stop_when_blocked_near_goal = true;
-  c.planning.square_goal_fallback = 18;  // 0.9 m; 30 gave the same full split (docs/agent.md)
+  c.planning.square_goal_fallback = 18;  // 0.9 m; 30 gave the same full split (docs/history/agent.md, ninth session)
   c.planning.relaxed_obstacle_dilation = 2;
   c.planning.fallback_from_first_decision = true;
   c.planning.turn_on_blocked_diagonal = true;

@@ -99,13 +99,13 @@ struct planning_config {
   /// stops only 0.35 m from the dilated goal. Next to a counter or sink the agent often cannot get
   /// that close: it stands 0.35–0.55 m away, the short-term goal is a goal cell straight ahead (goal
   /// cells are unblocked, so the collision strip cannot divert it) and the same MoveAhead is blocked
-  /// until ALFRED's 10-failure limit ends the episode (docs/agent.md, ninth session). true: after a
+  /// until ALFRED's 10-failure limit ends the episode (docs/history/agent.md, ninth session). true: after a
   /// blocked MoveAhead toward a found object, the stop test uses the unreduced stop_distance_m.
   bool stop_when_blocked_near_goal = false;
   /// Not in FILM (0 = off, FILM). §2.7 grows a *cross* around the goal's centres: its arms run
   /// along rows and columns only, so a found object whose reachable approach lies diagonally from it
   /// (a microwave in a counter corner, seen across the counter) stays unreachable at every degree and
-  /// FILM wanders wall goals until the step limit (docs/agent.md, ninth session). With k > 0, when the
+  /// FILM wanders wall goals until the step limit (docs/history/agent.md, ninth session). With k > 0, when the
   /// cross fails up to max_goal_dilation (and the relaxed map, if on, fails too), the target becomes
   /// the found region dilated by a square of half-width 1, 2, … k cells, the first that the agent can
   /// reach; it is kept until the goal changes. The stop test is then the heavy-dilation one (§2.5),
