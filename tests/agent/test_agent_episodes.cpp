@@ -290,3 +290,57 @@ TEST_CASE("agent episodes: a target FILM's mapping never registers is approached
   CHECK(with.count == 2);
   CHECK(without.count < 2);  // FILM's map never holds these objects
 }
+
+namespace {
+// Passes every step to the simulator and records the goal conditions at the end (through `out`).
+struct goal_env {
+  film::sim::simulator& sim;
+  bool& success;
+  film::observation reset() { return sim.reset(); }
+  film::step_result step(const film::action& a) {
+    film::step_result r = sim.step(a);
+    success = sim.goals().success();
+    return r;
+  }
+};
+}  // namespace
+
+TEST_CASE("agent episodes: a target inside a closed fridge or microwave is found by opening it (search_inside_receptacles)",
+          "[agent][e2e][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  // valid_seen trajectories whose target FILM never finds: every instance starts inside the fridge
+  // (tomato, apple, potato, pot, pan) or the microwave (cup, potato) — docs/agent.md.
+  const std::vector<std::string> trials{
+      "pick_and_place_with_movable_recep-DishSponge-Pot-SinkBasin-1/trial_T20190908_103955_680867",
+      "pick_and_place_with_movable_recep-Ladle-Pan-SinkBasin-4/trial_T20190908_192636_561572",
+      "pick_clean_then_place_in_recep-Tomato-None-CounterTop-25/trial_T20190909_012550_586494",
+      "pick_cool_then_place_in_recep-Cup-None-Microwave-17/trial_T20190906_192817_654400",
+      "pick_cool_then_place_in_recep-PotatoSliced-None-SinkBasin-13/trial_T20190907_073447_193556",
+      "pick_heat_then_place_in_recep-Apple-None-SinkBasin-25/trial_T20190909_103008_353204",
+      "pick_heat_then_place_in_recep-PotatoSliced-None-SinkBasin-13/trial_T20190909_115736_122556",
+      "pick_heat_then_place_in_recep-Tomato-None-SinkBasin-11/trial_T20190908_070653_021555"};
+  std::vector<std::filesystem::path> trajs;
+  for (const auto& t : trials) {
+    trajs.push_back(*alfred / "json_2.1.0/valid_seen" / t / "traj_data.json");
+    REQUIRE(std::filesystem::exists(trajs.back()));
+  }
+  const auto base = film::testing::test_seed(19);
+  INFO("base seed " << base);
+  const auto [with, without] = rule_on_and_off(trajs, base, [&](const auto& traj, std::uint64_t seed, bool on) {
+    bool success = false;
+    const std::string task = run_film_plus(
+        traj, *alfred, seed,
+        [&](film::agent_config& c) {
+          // Earlier than film+'s 80: these searches also collect bumps toward the 10-failure limit.
+          c.search_inside_after_decisions = 50;
+          if (!on) c.search_inside_receptacles.clear();
+        },
+        [&](film::sim::simulator& sim) { return goal_env{sim, success}; });
+    return std::pair{std::size_t{success ? 1u : 0u}, task};
+  });
+  INFO("successful episodes of 8: opening fridge and microwave to search " << with.count << with.tasks << "; without "
+       << without.count << without.tasks);
+  CHECK(with.count >= 6);     // film_eval with 50 (tenth session): all 26 annotations of these trajectories succeed
+  CHECK(without.count == 0);  // the target is never in view
+}

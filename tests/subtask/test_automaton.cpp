@@ -641,3 +641,53 @@ TEST_CASE("automaton: a successful side step resets the failed-side-step count",
   d.f.ahead_free = false;
   CHECK(d.act().reason == decision_reason::side_step);  // still off-centre: no execution
 }
+
+TEST_CASE("automaton: an inserted subtask runs first, and FILM's consecutive rules read the template", "[subtask]") {
+  driver d({st("Apple", action_kind::pickup_object), st("Microwave", action_kind::open_object),
+            st("Apple", action_kind::pickup_object)});
+  REQUIRE(d.a.between_decisions());
+  d.a.insert_subtask(st("Fridge", action_kind::open_object));
+  REQUIRE(d.a.subtasks().size() == 4);
+  CHECK(d.a.state().pointer == 0);
+  CHECK(d.a.target_class() == film::alfred_class("Fridge"));
+  CHECK(d.a.is_inserted(0));
+  CHECK_FALSE(d.a.is_inserted(1));
+  d.f.target_on_map = true;
+  d.f.target = visible_at(150);
+  d.f.plan = planner_advice::move_ahead;
+  d.act();
+  auto s = d.act();  // visible and on the map: the inserted Open executes
+  REQUIRE(s.act.kind == action_kind::open_object);
+  CHECK(s.target == film::alfred_class("Fridge"));
+  CHECK(d.last_report().completed_subtask == std::size_t{0});
+  CHECK(d.last_report().goal_changed);
+  // FILM's rule on the current list would run the pickup at once after an Open (open_then_pickup)…
+  REQUIRE(film::consecutive_interaction(d.a.subtasks(), 1).consecutive);
+  // …but the Open was not in the template: the pickup navigates and executes on its own.
+  CHECK_FALSE(d.a.state().consecutive);
+  CHECK(d.a.target_class() == film::alfred_class("Apple"));
+  d.act();
+  s = d.act();
+  REQUIRE(s.act.kind == action_kind::pickup_object);
+  CHECK(s.reason == decision_reason::interact);
+  d.act();
+  REQUIRE(d.act().act.kind == action_kind::open_object);  // the template's Microwave
+  // Template neighbours keep FILM's rule, with the template's manipulated object (its first
+  // subtask, Apple; the current list's first is the inserted Fridge).
+  REQUIRE(d.a.state().consecutive);
+  CHECK(d.a.state().consecutive_target == film::alfred_class("Apple"));
+  s = d.act();
+  CHECK(s.reason == decision_reason::consecutive_interact);
+  CHECK(s.target == film::alfred_class("Apple"));
+  CHECK(d.a.status() == episode_status::completed);
+}
+
+TEST_CASE("automaton: insert_subtask is refused inside a decision and for a non-interaction", "[subtask]") {
+  driver d({st("Apple", action_kind::pickup_object)});
+  CHECK_THROWS_WITH(d.a.insert_subtask(st("Fridge", action_kind::move_ahead)), Contains("is not an interaction"));
+  d.f.plan = planner_advice::move_ahead;
+  (void)d.a.next(d.f);  // awaiting its outcome
+  CHECK_FALSE(d.a.between_decisions());
+  CHECK_THROWS_AS(d.a.insert_subtask(st("Fridge", action_kind::open_object)), std::logic_error);
+  CHECK(d.a.subtasks().size() == 1);
+}

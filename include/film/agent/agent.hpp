@@ -179,6 +179,10 @@ class agent {
     search_goal_status_ = goal_status::uniform_fallback;
     decisions_since_search_ = 0;
     first_goal_found_decision_.reset();
+    unseen_decisions_ = 0;
+    searched_inside_.clear();
+    opened_to_search_ = no_class;
+    inside_check_due_ = close_due_ = false;
     perceive(first);
   }
 
@@ -190,6 +194,7 @@ class agent {
   /// @pre !done() (otherwise the stop token is returned).
   [[nodiscard]] action act() {
     if (done()) return action::stop();
+    if (!cfg_.search_inside_receptacles.empty()) search_inside_receptacles();
     update_first_receptacle_restriction();
     decision_facts facts = facts_for(automaton_.target_class());
     goal_kind goal = goal_kind::none;
@@ -264,10 +269,19 @@ class agent {
     }
     if (rep.success && last_action_.kind == action_kind::open_object) open_mask_ = last_action_.mask;
     if (rep.delete_nearest_goal_region) delete_nearest_region(automaton_.target_class());
+    if (rep.completed_subtask && opened_to_search_ != no_class) {
+      const subtask& done_st = automaton_.subtasks()[*rep.completed_subtask];
+      if (automaton_.is_inserted(*rep.completed_subtask) && done_st.action == action_kind::open_object)
+        inside_check_due_ = true;  // once the frame inside is mapped: close again unless the target is there
+      else if (done_st.action == action_kind::pickup_object && reopened_later(opened_to_search_))
+        close_due_ = true;
+    }
     if (rep.goal_changed) {
       std::fill(deleted_.begin(), deleted_.end(), std::uint8_t{0});
       navigator_.new_goal();
+      unseen_decisions_ = 0;
     }
+    if (rep.decision_complete && !rep.goal_changed && !region_on_map(automaton_.target_class())) ++unseen_decisions_;
     if (rep.decision_complete && ++decisions_since_search_ >= cfg_.search_resample_decisions) {
       decisions_since_search_ = 0;
       resample_search_goal();
@@ -540,6 +554,52 @@ class agent {
     return action::interact(kind, make_view(m->data(), frame_h_, frame_w_));
   }
 
+  // -- agent_config::search_inside_receptacles (not FILM) -----------------------------------
+  /// Between decisions: inserts the Close of the receptacle opened to search when it is due, or the
+  /// Open of a receptacle to search when the current target has been missing long enough.
+  void search_inside_receptacles() {
+    if (!automaton_.between_decisions()) return;
+    const subtask cur = automaton_.current_subtask();
+    if (inside_check_due_) {  // the receptacle is open and its inside mapped
+      inside_check_due_ = false;
+      if (!region_on_map(cur.object)) close_due_ = true;
+    }
+    if (close_due_) {
+      close_due_ = false;
+      insert_subtask({opened_to_search_, action_kind::close_object, false});
+      opened_to_search_ = no_class;
+      return;
+    }
+    if (opened_to_search_ != no_class || unseen_decisions_ < cfg_.search_inside_after_decisions) return;
+    if (cur.action != action_kind::pickup_object && cur.action != action_kind::slice_object &&
+        cur.action != action_kind::put_object)
+      return;
+    if (region_on_map(cur.object)) return;
+    for (const class_id r : cfg_.search_inside_receptacles) {
+      if (r == cur.object || !can_hold(r, cur.object) || !region_on_map(r)) continue;
+      if (std::find(searched_inside_.begin(), searched_inside_.end(), r) != searched_inside_.end()) continue;
+      searched_inside_.push_back(r);
+      opened_to_search_ = r;
+      insert_subtask({r, action_kind::open_object, true});
+      return;
+    }
+  }
+
+  /// True when a subtask after the current one opens `r` (so it must be closed before).
+  [[nodiscard]] bool reopened_later(class_id r) const {
+    const auto& l = automaton_.subtasks();
+    for (std::size_t i = automaton_.state().pointer; i < l.size(); ++i)
+      if (l[i].object == r && l[i].action == action_kind::open_object) return true;
+    return false;
+  }
+
+  void insert_subtask(const subtask& s) {
+    automaton_.insert_subtask(s);
+    std::fill(deleted_.begin(), deleted_.end(), std::uint8_t{0});  // as at a goal change
+    navigator_.new_goal();
+    unseen_decisions_ = 0;
+  }
+
   // -- goals -------------------------------------------------------------------------------
   /// Cells of class `cls` that are not goal candidates: deleted after a look-around (§1.11), or the
   /// placed first object of pick_two_obj_and_place while the object is the target.
@@ -777,6 +837,12 @@ class agent {
   std::vector<agent_log_entry> log_;
   std::vector<decision_record> decisions_log_;
   std::optional<std::size_t> first_goal_found_decision_;
+  // agent_config::search_inside_receptacles: decisions of the current subtask with its target off the
+  // map, the receptacles opened to search, the one still open, and the pending checks.
+  std::size_t unseen_decisions_ = 0;
+  std::vector<class_id> searched_inside_;
+  class_id opened_to_search_ = no_class;
+  bool inside_check_due_ = false, close_due_ = false;
 };
 
 FILM_END_NAMESPACE

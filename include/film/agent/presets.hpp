@@ -4,9 +4,11 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include <film/config.hpp>
 #include <film/core/grid_geometry.hpp>
+#include <film/core/vocabulary.hpp>
 #include <film/planning/traversability.hpp>
 #include <film/projection/voxel_projector.hpp>
 #include <film/subtask/automaton.hpp>
@@ -73,6 +75,20 @@ struct agent_config {
   /// the agent's own depth, camera model, tracked horizon and `projection.camera_height_m`), so the
   /// agent does not repeat an interaction the environment refuses as "not visible".
   bool visibility_capsule_distance = false;
+  /// Not in FILM (empty = FILM, which never opens a receptacle to look inside: "object in a closed
+  /// receptacle" is one of the error modes of the paper's Table 3). Receptacle classes the agent
+  /// opens to search when the current subtask's target (to pick up, slice, or put something into)
+  /// has not been on the map for `search_inside_after_decisions` decisions of that subtask: the
+  /// first class of this list that is on the map, can hold the target (ALFRED's compatibility
+  /// table) and was not opened to search yet in the episode is opened (an inserted Open subtask,
+  /// subtask_automaton::insert_subtask()). If the target is not on the map once it is open, the
+  /// agent closes it again; if it is, the agent goes on with the subtask, and after picking the
+  /// target up it closes the receptacle when a later subtask opens it (a cool task's fridge).
+  /// film+ uses {Fridge, Microwave}: in valid_seen every target FILM never finds because it lies in
+  /// a closed receptacle is in one of them (docs/agent.md).
+  std::vector<class_id> search_inside_receptacles{};
+  /// Decisions of a subtask, with its target not on the map, before search_inside_receptacles applies.
+  std::size_t search_inside_after_decisions = 80;
 };
 
 namespace presets {
@@ -125,7 +141,8 @@ namespace presets {
 /// film_alfred()): the planner's `stg_window_fallback` and `turn_on_blocked_diagonal`
 /// (docs/planning.md), the automaton's `waive_centring_after_failed_side_steps` = 2 (docs/subtask.md),
 /// `visibility_capsule_distance`, `exclude_placed_from_view`, `repick_from_state_receptacle`,
-/// `place_second_with_first` and `target_sighting` (docs/agent.md), and the planner's
+/// `place_second_with_first`, `target_sighting` and `search_inside_receptacles` = {Fridge, Microwave}
+/// (docs/agent.md), and the planner's
 /// `relaxed_obstacle_dilation` = 2, `fallback_from_first_decision`, `stop_when_blocked_near_goal` and
 /// `square_goal_fallback` = 18 (docs/planning.md; not its `avoid_blocked_moves`, measured without gain).
 inline void enable_film_plus(agent_config& c) {
@@ -141,6 +158,7 @@ inline void enable_film_plus(agent_config& c) {
   c.repick_from_state_receptacle = true;
   c.place_second_with_first = true;
   c.target_sighting = true;
+  c.search_inside_receptacles = {alfred_class("Fridge"), alfred_class("Microwave")};
 }
 
 }  // namespace presets

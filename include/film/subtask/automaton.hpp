@@ -38,6 +38,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string_view>
+#include <vector>
 
 #include <film/config.hpp>
 #include <film/core/action.hpp>
@@ -219,7 +220,7 @@ struct automaton_state {
 };
 
 /// FILM's subtask automaton (FILM_SPEC §5.0–§5.9, §4.4, §2.6, §1.11). See the file comment for the
-/// call cycle. Copyable; allocates only in reset() (the subtask list). Not thread-safe; const
+/// call cycle. Copyable; allocates only in reset() (the subtask list) and insert_subtask(). Not thread-safe; const
 /// members are safe for concurrent readers.
 class subtask_automaton {
  public:
@@ -265,6 +266,9 @@ class subtask_automaton {
     detail::require(steps_taken < cfg_.max_steps, fn, "steps_taken ", steps_taken, " must be < config.max_steps ",
                     cfg_.max_steps);
     subtasks_ = std::move(subtasks);
+    template_ = subtasks_;
+    template_index_.resize(subtasks_.size());
+    for (std::size_t i = 0; i < subtasks_.size(); ++i) template_index_[i] = i;
     s_ = automaton_state{};
     s_.horizon_deg = cfg_.start_horizon_deg;
     s_.steps_taken = steps_taken;
@@ -297,6 +301,36 @@ class subtask_automaton {
     const bool ex = s_.evaluate_execute ? execute_due(facts, s_.evaluate_without_centring) : s_.execute;
     return !ex && !s_.stop_output;
   }
+
+  /// True when no decision is in progress (no macro, side step, look-around, consecutive
+  /// interaction or unobserved action), so insert_subtask() may be called.
+  [[nodiscard]] bool between_decisions() const noexcept {
+    return s_.status == episode_status::running && !s_.awaiting_outcome && !prog_.active() && s_.side_step_phase == 0 &&
+           s_.look_down_up_left_phase == 0 && !s_.consecutive;
+  }
+
+  /// Not in FILM: inserts `s` before the current subtask and makes it the current one, for an
+  /// agent's detour that FILM's templates do not plan (e.g. opening a receptacle to search inside
+  /// it, agent_config::search_inside_receptacles). The pointer stays, so the interrupted subtask
+  /// follows `s`. The per-subtask state is reset as at a subtask change (stop flag, execute flag,
+  /// look-around counters; the horizon goes back to the navigation horizon), and FILM's
+  /// consecutive-interaction rules (§4.4), which read the template's order, apply only between two
+  /// adjacent subtasks of the original list: the subtask after an inserted one, and an inserted
+  /// one, always navigate. is_inserted() tells them apart.
+  /// @throws std::logic_error unless between_decisions(); std::invalid_argument when `s.action`
+  ///         is not an interaction.
+  void insert_subtask(const subtask& s) {
+    constexpr const char* fn = "film::subtask_automaton::insert_subtask(): ";
+    if (!between_decisions()) detail::raise<std::logic_error>(fn, "a decision is in progress (between_decisions() is false)");
+    detail::require(is_interaction(s.action), fn, "s.action '", to_string(s.action), "' is not an interaction");
+    const auto at = static_cast<std::ptrdiff_t>(s_.pointer);
+    subtasks_.insert(subtasks_.begin() + at, s);
+    template_index_.insert(template_index_.begin() + at, not_in_template);
+    start_subtask();
+  }
+
+  /// True when subtask `i` was added by insert_subtask() (not from the template). @pre i < subtasks().size().
+  [[nodiscard]] bool is_inserted(std::size_t i) const noexcept { return template_index_[i] == not_in_template; }
 
   /// Called when the agent samples a new search goal (FILM: every 25 decisions): the
   /// LookDownUpLeft quota starts afresh (FILM_SPEC §2.6 `newly_goal_set`).
@@ -727,9 +761,18 @@ class subtask_automaton {
     }
     ++s_.pointer;
     rep.goal_changed = true;
-    const consecutive_decision c = consecutive_interaction(subtasks_, s_.pointer);
+    // FILM's rules on the template: only for two subtasks adjacent in it (nothing inserted).
+    const std::size_t ti = template_index_[s_.pointer], tp = template_index_[s_.pointer - 1];
+    const consecutive_decision c =
+        ti != not_in_template && tp != not_in_template && tp + 1 == ti ? consecutive_interaction(template_, ti) : consecutive_decision{};
     s_.consecutive = cfg_.consecutive_interactions && c.consecutive;
     s_.consecutive_target = s_.consecutive ? c.target : no_class;
+    start_subtask();
+  }
+
+  // The per-subtask state of a new current subtask (reset_goal); unless it runs as a consecutive
+  // interaction, the horizon goes back to the navigation horizon first.
+  void start_subtask() {
     s_.stop_output = false;
     s_.look_around_in_cycle = 0;
     s_.look_around_cycles = 0;
@@ -743,8 +786,12 @@ class subtask_automaton {
     }
   }
 
+  static constexpr std::size_t not_in_template = static_cast<std::size_t>(-1);
+
   automaton_config cfg_;
   subtask_list subtasks_;
+  subtask_list template_;                    // the list given to reset() (FILM's rules read it)
+  std::vector<std::size_t> template_index_;  // per subtask: its index in template_, or not_in_template
   automaton_state s_;
   detail::program prog_;
   decision_scratch scratch_;
