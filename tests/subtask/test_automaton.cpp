@@ -682,6 +682,28 @@ TEST_CASE("automaton: an inserted subtask runs first, and FILM's consecutive rul
   CHECK(d.a.status() == episode_status::completed);
 }
 
+TEST_CASE("automaton: an inserted subtask that is given up leaves the template as it was", "[subtask]") {
+  driver d({st("Apple", action_kind::pickup_object), st("CounterTop", action_kind::put_object, true)});
+  CHECK_THROWS_WITH(d.a.drop_inserted_subtask(), Contains("is from the template"));
+  d.a.insert_subtask(st("Fridge", action_kind::open_object, true));
+  d.f.target_on_map = false;
+  d.f.plan = planner_advice::move_ahead;
+  for (int i = 0; i < 3; ++i) CHECK(d.act().reason == decision_reason::navigate);  // looking for the fridge
+  REQUIRE(d.a.between_decisions());
+  d.a.drop_inserted_subtask();
+  REQUIRE(d.a.subtasks().size() == 2);
+  CHECK(d.a.state().pointer == 0);
+  CHECK(d.a.target_class() == film::alfred_class("Apple"));
+  CHECK_FALSE(d.a.is_inserted(0));
+  CHECK_FALSE(d.a.state().stop_output);
+  d.f.target_on_map = true;
+  d.f.target = visible_at(150);
+  d.act();
+  const auto s = d.act();
+  CHECK(s.act.kind == action_kind::pickup_object);
+  CHECK(s.target == film::alfred_class("Apple"));
+}
+
 TEST_CASE("automaton: insert_subtask is refused inside a decision and for a non-interaction", "[subtask]") {
   driver d({st("Apple", action_kind::pickup_object)});
   CHECK_THROWS_WITH(d.a.insert_subtask(st("Fridge", action_kind::move_ahead)), Contains("is not an interaction"));

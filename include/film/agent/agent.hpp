@@ -179,7 +179,7 @@ class agent {
     search_goal_status_ = goal_status::uniform_fallback;
     decisions_since_search_ = 0;
     first_goal_found_decision_.reset();
-    unseen_decisions_ = 0;
+    unseen_decisions_ = inserted_decisions_ = 0;
     searched_inside_.clear();
     opened_to_search_ = no_class;
     inside_check_due_ = close_due_ = false;
@@ -276,12 +276,11 @@ class agent {
       else if (done_st.action == action_kind::pickup_object && reopened_later(opened_to_search_))
         close_due_ = true;
     }
-    if (rep.goal_changed) {
-      std::fill(deleted_.begin(), deleted_.end(), std::uint8_t{0});
-      navigator_.new_goal();
-      unseen_decisions_ = 0;
+    if (rep.goal_changed) new_target();
+    if (rep.decision_complete && !rep.goal_changed) {
+      if (!region_on_map(automaton_.target_class())) ++unseen_decisions_;
+      ++inserted_decisions_;  // read only while the current subtask is an inserted one
     }
-    if (rep.decision_complete && !rep.goal_changed && !region_on_map(automaton_.target_class())) ++unseen_decisions_;
     if (rep.decision_complete && ++decisions_since_search_ >= cfg_.search_resample_decisions) {
       decisions_since_search_ = 0;
       resample_search_goal();
@@ -559,6 +558,11 @@ class agent {
   /// Open of a receptacle to search when the current target has been missing long enough.
   void search_inside_receptacles() {
     if (!automaton_.between_decisions()) return;
+    if (automaton_.is_inserted(automaton_.state().pointer) && inserted_decisions_ >= cfg_.search_inside_give_up_decisions) {
+      if (automaton_.current_subtask().action == action_kind::open_object) opened_to_search_ = no_class;  // never opened
+      automaton_.drop_inserted_subtask();
+      new_target();
+    }
     const subtask cur = automaton_.current_subtask();
     if (inside_check_due_) {  // the receptacle is open and its inside mapped
       inside_check_due_ = false;
@@ -595,9 +599,14 @@ class agent {
 
   void insert_subtask(const subtask& s) {
     automaton_.insert_subtask(s);
-    std::fill(deleted_.begin(), deleted_.end(), std::uint8_t{0});  // as at a goal change
+    new_target();
+  }
+  // The current subtask changed outside the automaton's own advance: as at a goal change.
+  void new_target() {
+    std::fill(deleted_.begin(), deleted_.end(), std::uint8_t{0});
     navigator_.new_goal();
     unseen_decisions_ = 0;
+    inserted_decisions_ = 0;
   }
 
   // -- goals -------------------------------------------------------------------------------
@@ -840,6 +849,7 @@ class agent {
   // agent_config::search_inside_receptacles: decisions of the current subtask with its target off the
   // map, the receptacles opened to search, the one still open, and the pending checks.
   std::size_t unseen_decisions_ = 0;
+  std::size_t inserted_decisions_ = 0;  // decisions of the current subtask (given up when inserted and too many)
   std::vector<class_id> searched_inside_;
   class_id opened_to_search_ = no_class;
   bool inside_check_due_ = false, close_due_ = false;

@@ -83,12 +83,17 @@ struct agent_config {
   /// table) and was not opened to search yet in the episode is opened (an inserted Open subtask,
   /// subtask_automaton::insert_subtask()). If the target is not on the map once it is open, the
   /// agent closes it again; if it is, the agent goes on with the subtask, and after picking the
-  /// target up it closes the receptacle when a later subtask opens it (a cool task's fridge).
+  /// target up it closes the receptacle when a later subtask opens it (a cool task's fridge). An
+  /// inserted Open or Close that does not succeed is given up (search_inside_give_up_decisions).
   /// film+ uses {Fridge, Microwave}: in valid_seen every target FILM never finds because it lies in
   /// a closed receptacle is in one of them (docs/agent.md).
   std::vector<class_id> search_inside_receptacles{};
   /// Decisions of a subtask, with its target not on the map, before search_inside_receptacles applies.
   std::size_t search_inside_after_decisions = 80;
+  /// search_inside_receptacles: decisions after which an inserted Open or Close that has not
+  /// succeeded is given up (e.g. the receptacle's region was deleted after a look-around), and the
+  /// interrupted subtask resumes.
+  std::size_t search_inside_give_up_decisions = 60;
 };
 
 namespace presets {

@@ -329,6 +329,21 @@ class subtask_automaton {
     start_subtask();
   }
 
+  /// Not in FILM: gives up the current subtask, which must have been inserted (an agent's detour
+  /// that does not succeed); the subtask after it becomes current, with the per-subtask state reset
+  /// as at a subtask change.
+  /// @throws std::logic_error unless between_decisions() and is_inserted() of the current subtask.
+  void drop_inserted_subtask() {
+    constexpr const char* fn = "film::subtask_automaton::drop_inserted_subtask(): ";
+    if (!between_decisions()) detail::raise<std::logic_error>(fn, "a decision is in progress (between_decisions() is false)");
+    if (!is_inserted(s_.pointer))
+      detail::raise<std::logic_error>(fn, "the current subtask ", s_.pointer, " is from the template, not inserted");
+    const auto at = static_cast<std::ptrdiff_t>(s_.pointer);
+    subtasks_.erase(subtasks_.begin() + at);
+    template_index_.erase(template_index_.begin() + at);
+    start_subtask();
+  }
+
   /// True when subtask `i` was added by insert_subtask() (not from the template). @pre i < subtasks().size().
   [[nodiscard]] bool is_inserted(std::size_t i) const noexcept { return template_index_[i] == not_in_template; }
 
