@@ -292,7 +292,7 @@ TEST_CASE("agent episodes: a target FILM's mapping never registers is approached
 }
 
 namespace {
-// Passes every step to the simulator and records the goal conditions at the end (through `out`).
+// Passes every step to the simulator and records in `success` whether the goal conditions hold.
 struct goal_env {
   film::sim::simulator& sim;
   bool& success;

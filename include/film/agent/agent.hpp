@@ -227,6 +227,7 @@ class agent {
     e.target_in_view = facts.target.pixel_count > 0;
     log_.push_back(e);
     if (facts.target_on_map && !first_goal_found_decision_) first_goal_found_decision_ = automaton_.state().decisions;
+    target_on_map_ = facts.target_on_map;
     last_action_ = a;
     return a;
   }
@@ -277,8 +278,10 @@ class agent {
         close_due_ = true;
     }
     if (rep.goal_changed) new_target();
-    if (rep.decision_complete && !rep.goal_changed) {
-      if (!region_on_map(automaton_.target_class())) ++unseen_decisions_;
+    if (!cfg_.search_inside_receptacles.empty() && rep.decision_complete && !rep.goal_changed) {
+      // The map is as act() saw it, unless a look-around deletion just changed it.
+      const bool on_map = rep.delete_nearest_goal_region ? region_on_map(automaton_.target_class()) : target_on_map_;
+      if (!on_map) ++unseen_decisions_;
       ++inserted_decisions_;  // read only while the current subtask is an inserted one
     }
     if (rep.decision_complete && ++decisions_since_search_ >= cfg_.search_resample_decisions) {
@@ -848,6 +851,7 @@ class agent {
   std::optional<std::size_t> first_goal_found_decision_;
   // agent_config::search_inside_receptacles: decisions of the current subtask with its target off the
   // map, the receptacles opened to search, the one still open, and the pending checks.
+  bool target_on_map_ = false;  // the last act()'s fact for the current target
   std::size_t unseen_decisions_ = 0;
   std::size_t inserted_decisions_ = 0;  // decisions of the current subtask (given up when inserted and too many)
   std::vector<class_id> searched_inside_;

@@ -976,7 +976,6 @@ class statistical_parser {
       out.confidence = 0.0;
       return out;
     }
-    const std::uint8_t* FILM_RESTRICT t0 = tuples_[0].data();
     const std::uint8_t* FILM_RESTRICT t1 = tuples_[1].data();
     const std::uint8_t* FILM_RESTRICT t2 = tuples_[2].data();
     const std::uint8_t* FILM_RESTRICT t3 = tuples_[3].data();
@@ -1010,13 +1009,7 @@ class statistical_parser {
       }
       if (pass == 1) out.confidence = 1.0 / sum;
     }
-    out.type = static_cast<task_type>(labels_[0][t0[best]]);
-    out.object_target = labels_[1][t1[best]];
-    out.parent_target = labels_[2][t2[best]];
-    out.mrecep_target = labels_[3][t3[best]];
-    out.toggle_target = labels_[4][t4[best]];
-    out.object_sliced = labels_[5][t5[best]] != 0;
-    return out;
+    return tuple_at(best, out.confidence);
   }
 
   std::array<std::vector<label>, parser_field_count> labels_{};

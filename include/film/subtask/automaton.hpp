@@ -303,7 +303,7 @@ class subtask_automaton {
   }
 
   /// True when no decision is in progress (no macro, side step, look-around, consecutive
-  /// interaction or unobserved action), so insert_subtask() may be called.
+  /// interaction or unobserved action), so insert_subtask() and drop_inserted_subtask() may be called.
   [[nodiscard]] bool between_decisions() const noexcept {
     return s_.status == episode_status::running && !s_.awaiting_outcome && !prog_.active() && s_.side_step_phase == 0 &&
            s_.look_down_up_left_phase == 0 && !s_.consecutive;
