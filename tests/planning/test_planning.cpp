@@ -91,7 +91,7 @@ TEST_CASE("planning: stop threshold is 11 cells, 7 under heavy dilation; action 
   REQUIRE(film::choose_action(a, 180.0, {50, 55}, cfg) != film::action_kind::move_ahead);
 }
 
-TEST_CASE("planning: short-term goal keeps the agent's cell in FILM, the window's lowest cell with stg_window_fallback", "[planning]") {
+TEST_CASE("planning: short-term goal keeps the agent's cell in FILM, the window's lowest walkable cell with stg_window_fallback", "[planning]") {
   // A field far from the goal (no stop) that falls only through a gap off the 9 candidates, toward
   // the cell (+3, +4) of the agent: every candidate is blocked (+inf) or higher than the agent's cell.
   const film::cell agent{50, 50};
@@ -111,6 +111,10 @@ TEST_CASE("planning: short-term goal keeps the agent's cell in FILM, the window'
   const film::stg_result fallback = film::short_term_goal(field, agent, 0, 1000.0, cfg);
   CHECK_FALSE(fallback.stop);
   CHECK(fallback.goal == film::cell{53, 54});
+  // A goal cell behind the obstacle the agent faces (value 0, 4 cells away: Δ / dist_mask = −100 / 5)
+  // drops faster than reject_ratio allows, so the fallback rejects it as FILM rejects a candidate.
+  const auto behind_wall = [&](film::cell c) { return c == film::cell{50, 46} ? 0.0 : field(c); };
+  CHECK(film::short_term_goal(behind_wall, agent, 0, 1000.0, cfg).goal == film::cell{53, 54});
   // A candidate that is lower still wins as in FILM: the fallback only replaces a centre win.
   const auto with_candidate = [&](film::cell c) { return c == film::cell{55, 55} ? 95.0 : field(c); };  // above the gap's 93
   CHECK(film::short_term_goal(with_candidate, agent, 0, 1000.0, cfg).goal == film::cell{55, 55});

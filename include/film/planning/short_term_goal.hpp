@@ -123,7 +123,7 @@ struct stg_result {
 /// Δ = d − d(agent), candidates with Δ / dist_mask < reject_ratio rejected (set to +1); ties → first
 /// in row-major order. Cells off the grid or unreachable count as `unreachable_value`. With
 /// `planning_config::stg_window_fallback`, a centre win without stop falls back to the window's
-/// lowest-distance cell (ties: first in row-major order).
+/// lowest-distance cell whose Δ / dist_mask is not below reject_ratio (ties: first in row-major order).
 /// @param distance callable `double(cell)`: the field (+inf = unreachable or blocked).
 /// @param unreachable_value what FILM fills unreachable cells with (its field max + 1).
 template <class Distance>
@@ -157,7 +157,10 @@ template <class Distance>
       for (std::int32_t j = -step; j <= step; ++j) {
         const cell c{agent.row + i, agent.col + j};
         const double v = value(c);
-        if (v < lowest) {
+        // FILM's rejection, as for the candidates: a drop steeper than reject_ratio per cell cannot be
+        // walked (a goal cell behind the obstacle the agent faces).
+        const double mask = stg_dist_mask(static_cast<std::size_t>(i + step), static_cast<std::size_t>(j + step), cfg.step_size);
+        if (v < lowest && (v - centre) / mask >= cfg.reject_ratio) {
           lowest = v;
           res.goal = c;
         }
