@@ -101,6 +101,17 @@ std::string run_film_plus(const std::filesystem::path& traj, const std::filesyst
   return ep.task;
 }
 
+// The traj_data.json files of the named valid_seen trials (each must exist).
+std::vector<std::filesystem::path> valid_seen_trajectories(const std::filesystem::path& alfred,
+                                                           const std::vector<std::string>& trials) {
+  std::vector<std::filesystem::path> out;
+  for (const auto& t : trials) {
+    out.push_back(alfred / "json_2.1.0/valid_seen" / t / "traj_data.json");
+    REQUIRE(std::filesystem::exists(out.back()));
+  }
+  return out;
+}
+
 // One side of an on/off comparison of a film+ rule: the summed per-episode counts and the tasks
 // of the episodes that counted.
 struct rule_run {
@@ -303,6 +314,20 @@ struct goal_env {
     return r;
   }
 };
+
+// Successful film+ episodes (goal_env) on `trajs` with a rule on and off: `edit(config, on)`
+// switches it (rule_on_and_off()).
+template <class Edit>
+std::pair<rule_run, rule_run> successes_on_and_off(const std::vector<std::filesystem::path>& trajs,
+                                                   const std::filesystem::path& alfred, std::uint64_t base, Edit&& edit) {
+  return rule_on_and_off(trajs, base, [&](const auto& traj, std::uint64_t seed, bool on) {
+    bool success = false;
+    const std::string task = run_film_plus(
+        traj, alfred, seed, [&](film::agent_config& c) { edit(c, on); },
+        [&](film::sim::simulator& sim) { return goal_env{sim, success}; });
+    return std::pair{std::size_t{success ? 1u : 0u}, task};
+  });
+}
 }  // namespace
 
 TEST_CASE("agent episodes: a target inside a closed fridge or microwave is found by opening it (search_inside_receptacles)",
@@ -320,27 +345,38 @@ TEST_CASE("agent episodes: a target inside a closed fridge or microwave is found
       "pick_heat_then_place_in_recep-Apple-None-SinkBasin-25/trial_T20190909_103008_353204",
       "pick_heat_then_place_in_recep-PotatoSliced-None-SinkBasin-13/trial_T20190909_115736_122556",
       "pick_heat_then_place_in_recep-Tomato-None-SinkBasin-11/trial_T20190908_070653_021555"};
-  std::vector<std::filesystem::path> trajs;
-  for (const auto& t : trials) {
-    trajs.push_back(*alfred / "json_2.1.0/valid_seen" / t / "traj_data.json");
-    REQUIRE(std::filesystem::exists(trajs.back()));
-  }
+  const auto trajs = valid_seen_trajectories(*alfred, trials);
   const auto base = film::testing::test_seed(19);
   INFO("base seed " << base);
-  const auto [with, without] = rule_on_and_off(trajs, base, [&](const auto& traj, std::uint64_t seed, bool on) {
-    bool success = false;
-    const std::string task = run_film_plus(
-        traj, *alfred, seed,
-        [&](film::agent_config& c) {
-          // Earlier than film+'s 80: these searches also collect bumps toward the 10-failure limit.
-          c.search_inside_after_decisions = 50;
-          if (!on) c.search_inside_receptacles.clear();
-        },
-        [&](film::sim::simulator& sim) { return goal_env{sim, success}; });
-    return std::pair{std::size_t{success ? 1u : 0u}, task};
+  const auto [with, without] = successes_on_and_off(trajs, *alfred, base, [](film::agent_config& c, bool on) {
+    // Earlier than film+'s 80: these searches also collect bumps toward the 10-failure limit.
+    c.search_inside_after_decisions = 50;
+    if (!on) c.search_inside_receptacles.clear();
   });
   INFO("successful episodes of 8: opening fridge and microwave to search " << with.count << with.tasks << "; without "
        << without.count << without.tasks);
   CHECK(with.count >= 6);     // film_eval with 50 (tenth session): all 26 annotations of these trajectories succeed
   CHECK(without.count == 0);  // the target is never in view
+}
+
+TEST_CASE("agent episodes: a target seen inside a closed microwave is picked up after opening it "
+          "(search_inside_after_failed_pickups)",
+          "[agent][e2e][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  // valid_seen trajectories whose first target (a mug, an apple) starts inside the closed microwave
+  // and is seen there: every Pickup fails until ALFRED's 10-failure limit (eleventh session).
+  const std::vector<std::string> trials{
+      "pick_and_place_with_movable_recep-Knife-Mug-DiningTable-27/trial_T20190913_113749_095745",
+      "pick_cool_then_place_in_recep-Apple-None-CounterTop-14/trial_T20190909_044933_815840"};
+  const auto trajs = valid_seen_trajectories(*alfred, trials);
+  const auto base = film::testing::test_seed(23);
+  INFO("base seed " << base);
+  const auto [with, without] = successes_on_and_off(trajs, *alfred, base, [](film::agent_config& c, bool on) {
+    if (!on) c.search_inside_after_failed_pickups = 0;
+  });
+  INFO("successful episodes of 2: with the rule " << with.count << with.tasks << "; without " << without.count
+       << without.tasks);
+  CHECK(with.count == 2);     // film_eval (eleventh session): all 6 annotations succeed
+  CHECK(without.count == 0);  // the Pickups fail until the failure limit
 }

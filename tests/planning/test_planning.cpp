@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 #include <vector>
 
+#include "support/data.hpp"
 #include "support/film_catch.hpp"
 
 namespace {
@@ -353,6 +355,37 @@ TEST_CASE("planning: entering the relaxed map forgets the collision strips marke
   REQUIRE(marked() == 0);
   REQUIRE(nav.wall_goal().has_value());
   REQUIRE_FALSE(d.real_goal);
+}
+
+TEST_CASE("planning: choose_action_avoiding takes the unblocked heading nearest the goal", "[planning]") {
+  film::planning_config cfg;
+  const film::cell a{50, 50};
+  const unsigned heading_180 = 1u << 2;
+  // The goal 141° off +col (4 rows up, 5 columns left): from heading 90° FILM turns left toward
+  // 180°; with 180° blocked from this cell the agent moves ahead along 90° (51° off) instead.
+  const film::cell up_left{54, 45};
+  CHECK(film::choose_action(a, 90.0, up_left, cfg) == film::action_kind::rotate_left);
+  CHECK(film::choose_action_avoiding(a, 90.0, up_left, heading_180, cfg) == film::action_kind::move_ahead);
+  // ... and from heading 180° (blocked) it turns right, toward 90°.
+  CHECK(film::choose_action(a, 180.0, up_left, cfg) == film::action_kind::move_ahead);
+  CHECK(film::choose_action_avoiding(a, 180.0, up_left, heading_180, cfg) == film::action_kind::rotate_right);
+  // The goal straight ahead along a blocked heading: the neighbours are 90° off, so FILM's rule
+  // with the move replaced by a turn (right when the goal is straight ahead).
+  CHECK(film::choose_action_avoiding(a, 0.0, {50, 55}, 1u, cfg) == film::action_kind::rotate_right);
+  CHECK(film::choose_action_avoiding(a, 0.0, {51, 55}, 1u, cfg) == film::action_kind::rotate_left);  // goal a bit left
+  // Every heading blocked: FILM's turn, or a turn instead of its move.
+  CHECK(film::choose_action_avoiding(a, 0.0, {55, 50}, 15u, cfg) == film::action_kind::rotate_left);
+  CHECK(film::choose_action_avoiding(a, 0.0, {50, 55}, 15u, cfg) == film::action_kind::rotate_right);
+  // Nothing blocked: FILM's rule exactly, on random goals and headings.
+  const auto seed = film::testing::test_seed(31);
+  INFO("seed " << seed);
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<int> off(-5, 5), quarter(0, 3);
+  for (int k = 0; k < 500; ++k) {
+    const film::cell g{a.row + off(rng), a.col + off(rng)};
+    const double theta = 90.0 * quarter(rng);
+    REQUIRE(film::choose_action_avoiding(a, theta, g, 0u, cfg) == film::choose_action(a, theta, g, cfg));
+  }
 }
 
 TEST_CASE("planning: avoid_blocked_moves never repeats a MoveAhead blocked from the same cell and heading", "[planning]") {

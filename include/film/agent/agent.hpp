@@ -179,7 +179,7 @@ class agent {
     search_goal_status_ = goal_status::uniform_fallback;
     decisions_since_search_ = 0;
     first_goal_found_decision_.reset();
-    unseen_decisions_ = inserted_decisions_ = 0;
+    unseen_decisions_ = inserted_decisions_ = failed_pickups_ = 0;
     searched_inside_.clear();
     opened_to_search_ = no_class;
     inside_check_due_ = close_due_ = false;
@@ -249,6 +249,7 @@ class agent {
       holding_ = true;
       held_class_ = e.target;
     }
+    if (!r.success && last_action_.kind == action_kind::pickup_object) ++failed_pickups_;
     if (cfg_.place_second_with_first && rep.success && puts_done_ == 0 &&
         instruction_.type == task_type::pick_two_obj_and_place &&
         (last_action_.kind == action_kind::open_object ||
@@ -577,13 +578,20 @@ class agent {
       opened_to_search_ = no_class;
       return;
     }
-    if (opened_to_search_ != no_class || unseen_decisions_ < cfg_.search_inside_after_decisions) return;
-    if (cur.action != action_kind::pickup_object && cur.action != action_kind::slice_object &&
-        cur.action != action_kind::put_object)
-      return;
-    if (region_on_map(cur.object)) return;
+    if (opened_to_search_ != no_class) return;
+    // Seen but not picked up: the target lies inside a closed receptacle whose region touches its own.
+    const bool failed_inside = cfg_.search_inside_after_failed_pickups > 0 && cur.action == action_kind::pickup_object &&
+                               failed_pickups_ >= cfg_.search_inside_after_failed_pickups;
+    if (!failed_inside) {
+      if (unseen_decisions_ < cfg_.search_inside_after_decisions) return;
+      if (cur.action != action_kind::pickup_object && cur.action != action_kind::slice_object &&
+          cur.action != action_kind::put_object)
+        return;
+      if (region_on_map(cur.object)) return;
+    }
     for (const class_id r : cfg_.search_inside_receptacles) {
       if (r == cur.object || !can_hold(r, cur.object) || !region_on_map(r)) continue;
+      if (failed_inside && !regions_touch(cur.object, r)) continue;
       if (std::find(searched_inside_.begin(), searched_inside_.end(), r) != searched_inside_.end()) continue;
       searched_inside_.push_back(r);
       opened_to_search_ = r;
@@ -610,6 +618,7 @@ class agent {
     navigator_.new_goal();
     unseen_decisions_ = 0;
     inserted_decisions_ = 0;
+    failed_pickups_ = 0;
   }
 
   // -- goals -------------------------------------------------------------------------------
@@ -630,6 +639,23 @@ class agent {
   [[nodiscard]] bool region_cell(const float* channel, class_id cls, std::size_t i) const noexcept {
     return ((channel != nullptr && channel[i] > 0.0f) || sighted(cls, i)) && !excluded(cls, i) &&
            (!restricts_to_first(cls) || first_zone_[i]);
+  }
+  /// True when a cell of `a`'s region has a cell of `b`'s region among its 8 neighbours or is one.
+  [[nodiscard]] bool regions_touch(class_id a, class_id b) const {
+    const float* pa = channel_or_null(a);
+    const float* pb = channel_or_null(b);
+    const auto rows = static_cast<std::int64_t>(map_.rows()), cols = static_cast<std::int64_t>(map_.cols());
+    for (std::int64_t r = 0; r < rows; ++r)
+      for (std::int64_t c = 0; c < cols; ++c) {
+        if (!region_cell(pa, a, static_cast<std::size_t>(r * cols + c))) continue;
+        for (std::int64_t dr = -1; dr <= 1; ++dr)
+          for (std::int64_t dc = -1; dc <= 1; ++dc) {
+            const std::int64_t rr = r + dr, cc = c + dc;
+            if (rr >= 0 && cc >= 0 && rr < rows && cc < cols && region_cell(pb, b, static_cast<std::size_t>(rr * cols + cc)))
+              return true;
+          }
+      }
+    return false;
   }
   [[nodiscard]] bool region_on_map(class_id cls) const {
     const float* p = channel_or_null(cls);
@@ -853,6 +879,8 @@ class agent {
   // map, the receptacles opened to search, the one still open, and the pending checks.
   bool target_on_map_ = false;  // the last act()'s fact for the current target
   std::size_t unseen_decisions_ = 0;
+  // agent_config::search_inside_after_failed_pickups: failed Pickups of the current subtask.
+  std::size_t failed_pickups_ = 0;
   std::size_t inserted_decisions_ = 0;  // decisions of the current subtask (given up when inserted and too many)
   std::vector<class_id> searched_inside_;
   class_id opened_to_search_ = no_class;

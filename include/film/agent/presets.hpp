@@ -94,6 +94,11 @@ struct agent_config {
   /// succeeded is given up (e.g. the receptacle's region was deleted after a look-around), and the
   /// interrupted subtask resumes.
   std::size_t search_inside_give_up_decisions = 60;
+  /// search_inside_receptacles: Pickups of the current subtask's target that may fail before the
+  /// agent opens a receptacle of that list whose map region touches (within one cell) the target's
+  /// region: the target is seen but lies inside the closed receptacle (a mug behind a microwave's
+  /// glass). 0 = never. film+ uses 2.
+  std::size_t search_inside_after_failed_pickups = 0;
 };
 
 namespace presets {
@@ -146,10 +151,10 @@ namespace presets {
 /// film_alfred()): the planner's `stg_window_fallback` and `turn_on_blocked_diagonal`
 /// (docs/planning.md), the automaton's `waive_centring_after_failed_side_steps` = 2 (docs/subtask.md),
 /// `visibility_capsule_distance`, `exclude_placed_from_view`, `repick_from_state_receptacle`,
-/// `place_second_with_first`, `target_sighting` and `search_inside_receptacles` = {Fridge, Microwave}
-/// (docs/agent.md), and the planner's
-/// `relaxed_obstacle_dilation` = 2, `fallback_from_first_decision`, `stop_when_blocked_near_goal` and
-/// `square_goal_fallback` = 18 (docs/planning.md; not its `avoid_blocked_moves`, measured without gain).
+/// `place_second_with_first`, `target_sighting`, `search_inside_receptacles` = {Fridge, Microwave}
+/// with `search_inside_after_failed_pickups` = 2 (docs/agent.md), and the planner's
+/// `relaxed_obstacle_dilation` = 2, `fallback_from_first_decision`, `stop_when_blocked_near_goal`,
+/// `square_goal_fallback` = 18 and `avoid_blocked_moves` (docs/planning.md).
 inline void enable_film_plus(agent_config& c) {
   c.planning.stg_window_fallback = true;
   c.planning.stop_when_blocked_near_goal = true;
@@ -157,6 +162,7 @@ inline void enable_film_plus(agent_config& c) {
   c.planning.relaxed_obstacle_dilation = 2;
   c.planning.fallback_from_first_decision = true;
   c.planning.turn_on_blocked_diagonal = true;
+  c.planning.avoid_blocked_moves = true;
   c.automaton.waive_centring_after_failed_side_steps = 2;
   c.visibility_capsule_distance = true;
   c.exclude_placed_from_view = true;
@@ -164,6 +170,7 @@ inline void enable_film_plus(agent_config& c) {
   c.place_second_with_first = true;
   c.target_sighting = true;
   c.search_inside_receptacles = {alfred_class("Fridge"), alfred_class("Microwave")};
+  c.search_inside_after_failed_pickups = 2;
 }
 
 }  // namespace presets

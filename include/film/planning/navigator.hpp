@@ -206,10 +206,14 @@ class navigator {
         if (std::fabs(std::fabs(rel) - cfg_.turn_threshold_deg) < 1e-9)
           out.action = rel > 0 ? action_kind::rotate_right : action_kind::rotate_left;
       }
-      if (cfg_.avoid_blocked_moves && out.action == action_kind::move_ahead && is_blocked_move(pose, geo)) {
-        out.action = relative_goal_deg() >= 0 ? action_kind::rotate_right : action_kind::rotate_left;
-        mark_collision(pose, pose, collision_width_, cfg_, coll);
-        ++vetoed_;
+      if (cfg_.avoid_blocked_moves) {
+        const unsigned blocked = blocked_headings(pose, geo);
+        if (blocked != 0) {
+          const bool blocked_here = is_blocked_move(pose, geo);
+          if (blocked_here && out.action == action_kind::move_ahead) ++vetoed_;
+          out.action = choose_action_avoiding(agent_p, pose.theta_deg, stg.goal, blocked, cfg_);
+          if (blocked_here && out.action != action_kind::move_ahead) mark_collision(pose, pose, collision_width_, cfg_, coll);
+        }
       }
       out.status = fallback || !out.real_goal ? nav_status::unreachable_fallback : nav_status::moving;
     }
@@ -266,6 +270,15 @@ class navigator {
   }
   [[nodiscard]] bool is_blocked_move(const pose2& pose, const grid_geometry& geo) const {
     return std::find(blocked_.begin(), blocked_.end(), blocked_key(pose, geo)) != blocked_.end();
+  }
+  // planning_config::avoid_blocked_moves: bit k set when a MoveAhead along heading 90·k degrees
+  // was blocked from the agent's cell (choose_action_avoiding()).
+  [[nodiscard]] unsigned blocked_headings(const pose2& pose, const grid_geometry& geo) const {
+    const cell at = geo.clamp(geo.to_cell(pose));
+    unsigned out = 0;
+    for (const blocked_move& b : blocked_)
+      if (b.at == at && b.heading_deg % 90 == 0) out |= 1u << static_cast<unsigned>(b.heading_deg / 90);
+    return out;
   }
 
   void finish(const pose2& pose, action_kind a) {

@@ -187,4 +187,38 @@ template <class Distance>
   return action_kind::move_ahead;
 }
 
+/// Not in FILM (planning_config::avoid_blocked_moves): the action rule at a cell from which
+/// MoveAheads were blocked along some of the four lattice headings (`blocked`: bit k set = the
+/// heading 90·k degrees). Among the headings not blocked, the one nearest the short-term goal's
+/// direction, if it is less than 90° off: move ahead when it is the current heading, else turn
+/// toward it (for the opposite heading, to the side FILM's rule turns). FILM's ±45° rule would
+/// turn back and forth between a blocked heading and this one. With nothing blocked, FILM's rule
+/// exactly. When no such heading exists (or the short-term goal is the agent's cell), FILM's rule
+/// (choose_action()), with a MoveAhead along a blocked heading replaced by a turn toward the goal's
+/// side (right when it is straight ahead).
+/// @param theta_deg heading, a multiple of 90° (0° = +col, 90° = +row).
+[[nodiscard]] inline action_kind choose_action_avoiding(cell agent, double theta_deg, cell stg, unsigned blocked,
+                                                        const planning_config& cfg) {
+  const double rel = wrap_deg(theta_deg - rad_to_deg(std::atan2(static_cast<double>(stg.row - agent.row),
+                                                                static_cast<double>(stg.col - agent.col))));
+  const long h = ((std::lround(theta_deg / 90.0) % 4) + 4) % 4;
+  const auto is_blocked = [&](int turn) { return ((blocked >> ((h + turn / 90 + 4) % 4)) & 1u) != 0; };
+  if (blocked != 0 && stg != agent) {
+    int best = 0;
+    double best_off = std::numeric_limits<double>::infinity();
+    for (const int turn : {0, 90, -90, 180}) {  // ties: the current heading, then left (> 0 = left)
+      const double off = std::fabs(wrap_deg(rel + static_cast<double>(turn)));
+      if (!is_blocked(turn) && off < best_off - 1e-9) best_off = off, best = turn;
+    }
+    if (best_off < 90.0 - 1e-9) {
+      if (best == 0) return action_kind::move_ahead;
+      if (best == 180) return rel >= 0 ? action_kind::rotate_right : action_kind::rotate_left;  // FILM's side
+      return best > 0 ? action_kind::rotate_left : action_kind::rotate_right;
+    }
+  }
+  const action_kind a = choose_action(agent, theta_deg, stg, cfg);
+  if (a == action_kind::move_ahead && is_blocked(0)) return rel >= 0 ? action_kind::rotate_right : action_kind::rotate_left;
+  return a;
+}
+
 FILM_END_NAMESPACE

@@ -87,13 +87,14 @@ struct planning_config {
   /// object's region is deleted before the agent ever went toward it. true: §2.7 from the first decision.
   bool fallback_from_first_decision = false;
   /// Not in FILM (false = FILM). The navigator remembers every MoveAhead that was blocked (agent cell
-  /// and heading) and never issues it again from the same cell and heading: it turns toward the
-  /// short-term goal's side instead (right when the goal is straight ahead) and marks the collision
-  /// strip of that move again (§2.3, current width). The simulator is deterministic, so the repeated
-  /// move would fail again and count toward ALFRED's 10-failure limit; FILM's strips alone do not
-  /// stop it once relaxed_obstacle_dilation has forgotten them, or when the short-term goal lies
-  /// beside a strip. Not in film+: on valid_seen it turned most collision failures into step-limit
-  /// loops (docs/planning.md).
+  /// and heading) and never issues it again from the same cell and heading. At such a cell the
+  /// action comes from choose_action_avoiding(): the unblocked heading nearest the short-term goal
+  /// if it is less than 90° off, else a turn toward the goal's side (right when it is straight
+  /// ahead); a vetoed move marks its collision strip again (§2.3, current width). The simulator is
+  /// deterministic, so the repeated move would fail again and count toward ALFRED's 10-failure
+  /// limit; FILM's strips alone do not stop it once relaxed_obstacle_dilation has forgotten them, or
+  /// when the short-term goal lies beside a strip. In film+ since the eleventh session
+  /// (docs/planning.md).
   bool avoid_blocked_moves = false;
   /// Not in FILM (false = FILM). Under heavy goal dilation (degree ≥ heavy_dilation_degree) §2.5
   /// stops only 0.35 m from the dilated goal. Next to a counter or sink the agent often cannot get
