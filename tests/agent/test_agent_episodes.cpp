@@ -380,3 +380,27 @@ TEST_CASE("agent episodes: a target seen inside a closed microwave is picked up 
   CHECK(with.count == 2);     // film_eval (eleventh session): all 6 annotations succeed
   CHECK(without.count == 0);  // the Pickups fail until the failure limit
 }
+
+TEST_CASE("agent episodes: an object put into the fridge or microwave out of view is picked up from another side "
+          "(walk_around_hidden_put)",
+          "[agent][e2e][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  // valid_seen trajectories whose agent puts the object in from a solid side of the fridge or
+  // microwave (the opening faces elsewhere): after the state change the consecutive Pickup sees
+  // nothing, and FILM takes another cup or slice whose state did not change (eleventh session).
+  const std::vector<std::string> trials{
+      "pick_cool_then_place_in_recep-Cup-None-SinkBasin-19/trial_T20190906_195826_107019",
+      "pick_cool_then_place_in_recep-TomatoSliced-None-SinkBasin-4/trial_T20190907_071506_149865",
+      "pick_heat_then_place_in_recep-TomatoSliced-None-CounterTop-2/trial_T20190910_180358_375701"};
+  const auto trajs = valid_seen_trajectories(*alfred, trials);
+  const auto base = film::testing::test_seed(29);
+  INFO("base seed " << base);
+  const auto [with, without] = successes_on_and_off(trajs, *alfred, base, [](film::agent_config& c, bool on) {
+    c.walk_around_hidden_put = on;
+  });
+  INFO("successful episodes of 3: with the rule " << with.count << with.tasks << "; without " << without.count
+       << without.tasks);
+  CHECK(with.count >= 2);     // 3 with the default seed; film_eval: the 11 annotations that failed succeed
+  CHECK(without.count == 0);  // every one ends with all subtasks done and the wrong instance placed
+}

@@ -168,6 +168,9 @@ class agent {
     first_zone_.assign(map_.plane_size(), 0);
     first_class_ = no_class;
     restrict_first_ = false;
+    hidden_put_ = false;
+    hidden_zone_.assign(map_.plane_size(), 0);
+    hidden_goal_.assign(map_.plane_size(), 0);
     held_class_ = put_class_ = put_receptacle_ = no_class;
     navigator_.reset();
     if (valid_instruction_) {
@@ -195,6 +198,7 @@ class agent {
   [[nodiscard]] action act() {
     if (done()) return action::stop();
     if (!cfg_.search_inside_receptacles.empty()) search_inside_receptacles();
+    if (hidden_put_) advance_hidden_goal();
     update_first_receptacle_restriction();
     decision_facts facts = facts_for(automaton_.target_class());
     goal_kind goal = goal_kind::none;
@@ -248,6 +252,8 @@ class agent {
     if (rep.success && last_action_.kind == action_kind::pickup_object) {
       holding_ = true;
       held_class_ = e.target;
+      if (hidden_put_) mask_class_.reset();  // target_mask() reads hidden_put_
+      hidden_put_ = false;
     }
     if (!r.success && last_action_.kind == action_kind::pickup_object) ++failed_pickups_;
     if (cfg_.place_second_with_first && rep.success && puts_done_ == 0 &&
@@ -292,7 +298,10 @@ class agent {
     perceive(r.obs);
     // After the frame that shows the object on the receptacle is in the map (before it, the map
     // holds the object where it was picked up, so nothing near the receptacle would be marked).
-    if (mark_put) mark_put_object();
+    if (mark_put) {
+      mark_put_object();
+      if (cfg_.walk_around_hidden_put) record_hidden_put(last_action_.mask);
+    }
     if (mark_placed) {
       if (cfg_.exclude_placed_from_view) placed_ = put_cells_;  // exactly where it appeared
       else mark_placed_object();
@@ -423,6 +432,11 @@ class agent {
       drop_placed_instances(want);
     if (cfg_.repick_from_state_receptacle && put_class_ >= 0 && cls == put_class_ && changes_state(put_receptacle_))
       keep_instances_in_receptacle(want);
+    if (hidden_repick(cls)) {  // agent_config::walk_around_hidden_put: only an instance in the receptacle
+      instances_on(want, hidden_zone_);
+      for (std::size_t k = 0; k < counts_.size(); ++k)
+        if (!on_cells_[k]) counts_[k] = 0;
+    }
     if (restricts_to_first(cls)) keep_instances_on(want, first_cells_);
     const auto best = static_cast<std::int32_t>(std::max_element(counts_.begin(), counts_.end()) - counts_.begin());
     if (counts_[static_cast<std::size_t>(best)] == 0) return;
@@ -537,6 +551,76 @@ class agent {
   }
 
 
+  /// agent_config::walk_around_hidden_put: after a put into a Fridge or Microwave whose object did
+  /// not appear in view (put_cells_ empty). The receptacle's centre C is the mean of its class's map
+  /// cells within 1.5 m of the put mask's cells (its pixels, projected); the object is then looked
+  /// for within 0.75 m of C (`hidden_zone_`), from three places around C at the agent's distance
+  /// (at least 0.6 m): left of, right of and opposite where the agent stood at the put, in turn.
+  void record_hidden_put(const std::vector<std::uint8_t>& mask) {
+    hidden_put_ = false;
+    const bool inside = put_receptacle_ == alfred_class("Fridge") || put_receptacle_ == alfred_class("Microwave");
+    if (!inside || mask.size() != labels_.size() ||
+        std::find(put_cells_.begin(), put_cells_.end(), std::uint8_t{1}) != put_cells_.end())
+      return;
+    const auto cols = static_cast<std::int64_t>(map_.cols());
+    double fr = 0, fc = 0;
+    std::size_t fn = 0;
+    for_each_pixel_cell([&](std::size_t i) { return mask[i] != 0; },
+                        [&](std::size_t, cell c) {
+                          if (!map_.geometry().contains(c)) return;
+                          fr += c.row, fc += c.col, ++fn;
+                        });
+    if (fn == 0) return;
+    fr /= static_cast<double>(fn), fc /= static_cast<double>(fn);
+    double cr = 0, cc = 0;
+    std::size_t cn = 0;
+    if (const float* p = channel_or_null(put_receptacle_))
+      for (std::size_t i = 0; i < map_.plane_size(); ++i) {
+        const double r = static_cast<double>(static_cast<std::int64_t>(i) / cols), c = static_cast<double>(static_cast<std::int64_t>(i) % cols);
+        if (p[i] > 0.0f && std::hypot(r - fr, c - fc) <= 30.0) cr += r, cc += c, ++cn;
+      }
+    hidden_centre_r_ = cn > 0 ? cr / static_cast<double>(cn) : fr;
+    hidden_centre_c_ = cn > 0 ? cc / static_cast<double>(cn) : fc;
+    const cell at = map_.geometry().clamp(map_.geometry().to_cell(pose_));
+    hidden_from_r_ = at.row - hidden_centre_r_;
+    hidden_from_c_ = at.col - hidden_centre_c_;
+    for (std::size_t i = 0; i < map_.plane_size(); ++i) {
+      const double r = static_cast<double>(static_cast<std::int64_t>(i) / cols), c = static_cast<double>(static_cast<std::int64_t>(i) % cols);
+      hidden_zone_[i] = std::hypot(r - hidden_centre_r_, c - hidden_centre_c_) <= 15.0 ? 1 : 0;
+    }
+    hidden_side_ = 0;
+    hidden_put_ = true;
+    set_hidden_goal();
+  }
+  /// The goal disk (radius 2 cells) of the current side to look from (walk_around_hidden_put).
+  void set_hidden_goal() {
+    static constexpr double turns[3][2] = {{0.0, 1.0}, {0.0, -1.0}, {-1.0, 0.0}};  // cos, sin: +90°, −90°, 180°
+    const double len = std::hypot(hidden_from_r_, hidden_from_c_), dist = std::max(len, 12.0);
+    const double ur = len > 0 ? hidden_from_r_ / len : 1.0, uc = len > 0 ? hidden_from_c_ / len : 0.0;
+    const double co = turns[hidden_side_][0], si = turns[hidden_side_][1];
+    const double gr = hidden_centre_r_ + dist * (co * ur - si * uc), gc = hidden_centre_c_ + dist * (si * ur + co * uc);
+    const auto cols = static_cast<std::int64_t>(map_.cols());
+    for (std::size_t i = 0; i < map_.plane_size(); ++i) {
+      const double r = static_cast<double>(static_cast<std::int64_t>(i) / cols), c = static_cast<double>(static_cast<std::int64_t>(i) % cols);
+      hidden_goal_[i] = std::hypot(r - gr, c - gc) <= 2.0 ? 1 : 0;
+    }
+  }
+  /// Before each decision: once the current side's goal is deleted after a look-around that did not
+  /// show the object, the next side; after the third, FILM's rules again.
+  void advance_hidden_goal() {
+    if (!hidden_repick(automaton_.target_class())) return;
+    for (std::size_t i = 0; i < map_.plane_size(); ++i)
+      if (hidden_goal_[i] && !deleted_[i]) return;
+    mask_class_.reset();
+    if (++hidden_side_ >= 3) {
+      hidden_put_ = false;
+      return;
+    }
+    set_hidden_goal();
+  }
+  /// True while the pickup of the hidden put object keeps to its receptacle (walk_around_hidden_put).
+  [[nodiscard]] bool hidden_repick(class_id cls) const noexcept { return hidden_put_ && cls >= 0 && cls == put_class_; }
+
   [[nodiscard]] decision_facts facts_for(class_id cls) {
     decision_facts f;
     f.target_on_map = region_on_map(cls);
@@ -581,7 +665,7 @@ class agent {
     if (opened_to_search_ != no_class) return;
     // Seen but not picked up: the target lies inside a closed receptacle whose region touches its own.
     const bool failed_inside = cfg_.search_inside_after_failed_pickups > 0 && cur.action == action_kind::pickup_object &&
-                               failed_pickups_ >= cfg_.search_inside_after_failed_pickups;
+                               failed_pickups_ >= cfg_.search_inside_after_failed_pickups && !hidden_repick(cur.object);
     if (!failed_inside) {
       if (unseen_decisions_ < cfg_.search_inside_after_decisions) return;
       if (cur.action != action_kind::pickup_object && cur.action != action_kind::slice_object &&
@@ -637,6 +721,7 @@ class agent {
     return cfg_.target_sighting && cls == sighted_class_ && sighted_[i] != 0;
   }
   [[nodiscard]] bool region_cell(const float* channel, class_id cls, std::size_t i) const noexcept {
+    if (hidden_repick(cls)) return hidden_goal_[i] != 0 && !deleted_[i];  // agent_config::walk_around_hidden_put
     return ((channel != nullptr && channel[i] > 0.0f) || sighted(cls, i)) && !excluded(cls, i) &&
            (!restricts_to_first(cls) || first_zone_[i]);
   }
@@ -659,7 +744,7 @@ class agent {
   }
   [[nodiscard]] bool region_on_map(class_id cls) const {
     const float* p = channel_or_null(cls);
-    if (p == nullptr && !(cfg_.target_sighting && cls == sighted_class_)) return false;
+    if (p == nullptr && !(cfg_.target_sighting && cls == sighted_class_) && !hidden_repick(cls)) return false;
     for (std::size_t i = 0; i < map_.plane_size(); ++i)
       if (region_cell(p, cls, i)) return true;
     return false;
@@ -790,7 +875,7 @@ class agent {
   /// component (background included, as FILM) whose mean cell is nearest the agent.
   void delete_nearest_region(class_id cls) {
     const float* p = channel_or_null(cls);
-    if (p == nullptr && !(cfg_.target_sighting && cls == sighted_class_)) return;
+    if (p == nullptr && !(cfg_.target_sighting && cls == sighted_class_) && !hidden_repick(cls)) return;
     const std::size_t rows = map_.rows(), cols = map_.cols(), n = rows * cols;
     bin_.resize(n);
     dil_.resize(n);
@@ -879,6 +964,13 @@ class agent {
   // map, the receptacles opened to search, the one still open, and the pending checks.
   bool target_on_map_ = false;  // the last act()'s fact for the current target
   std::size_t unseen_decisions_ = 0;
+  // agent_config::walk_around_hidden_put: the put object is out of view in its receptacle; where
+  // it may be seen (hidden_zone_), the side to look from (hidden_goal_, side hidden_side_ of 3),
+  // the receptacle's centre and the agent's offset from it at the put.
+  bool hidden_put_ = false;
+  std::vector<std::uint8_t> hidden_zone_, hidden_goal_;
+  double hidden_centre_r_ = 0, hidden_centre_c_ = 0, hidden_from_r_ = 0, hidden_from_c_ = 0;  // cells
+  std::size_t hidden_side_ = 0;
   // agent_config::search_inside_after_failed_pickups: failed Pickups of the current subtask.
   std::size_t failed_pickups_ = 0;
   std::size_t inserted_decisions_ = 0;  // decisions of the current subtask (given up when inserted and too many)

@@ -53,6 +53,15 @@ struct agent_config {
   /// agent may take another instance of the class next to the receptacle (a second butter knife
   /// beside the sink, a slice left on the table), whose state did not change.
   bool repick_from_state_receptacle = false;
+  /// Not in FILM (false = FILM). After a put into a Fridge or Microwave that left the object out of
+  /// view (no pixel of its class appeared: the agent put it in from a solid side of the receptacle,
+  /// where the inside cannot be seen), the pickup of that object after the state change keeps to
+  /// the receptacle: its goal region is the half of the receptacle's cells (the put mask's pixels,
+  /// projected) farther from where the agent stood at the put, so the agent walks around to another
+  /// side, and its target in view is only an instance whose pixels project onto the receptacle.
+  /// Without it the consecutive Pickup finds nothing in view and FILM takes another instance of the
+  /// class elsewhere (a slice left on the counter) whose state did not change.
+  bool walk_around_hidden_put = false;
   /// Not in FILM (false = FILM: the nearest region of the receptacle class, §2.4, and its largest
   /// instance in view, §5.2). pick_two_obj_and_place, whose goal needs both objects in one
   /// receptacle: the receptacle the agent opened or put the first object into is remembered (the
@@ -151,6 +160,7 @@ namespace presets {
 /// film_alfred()): the planner's `stg_window_fallback` and `turn_on_blocked_diagonal`
 /// (docs/planning.md), the automaton's `waive_centring_after_failed_side_steps` = 2 (docs/subtask.md),
 /// `visibility_capsule_distance`, `exclude_placed_from_view`, `repick_from_state_receptacle`,
+/// `walk_around_hidden_put`,
 /// `place_second_with_first`, `target_sighting`, `search_inside_receptacles` = {Fridge, Microwave}
 /// with `search_inside_after_failed_pickups` = 2 (docs/agent.md), and the planner's
 /// `relaxed_obstacle_dilation` = 2, `fallback_from_first_decision`, `stop_when_blocked_near_goal`,
@@ -167,6 +177,7 @@ inline void enable_film_plus(agent_config& c) {
   c.visibility_capsule_distance = true;
   c.exclude_placed_from_view = true;
   c.repick_from_state_receptacle = true;
+  c.walk_around_hidden_put = true;
   c.place_second_with_first = true;
   c.target_sighting = true;
   c.search_inside_receptacles = {alfred_class("Fridge"), alfred_class("Microwave")};
