@@ -555,14 +555,15 @@ class agent {
   /// not appear in view (put_cells_ empty). The receptacle's centre C is the mean of its class's map
   /// cells within 1.5 m of the put mask's cells (its pixels, projected); the object is then looked
   /// for within 0.75 m of C (`hidden_zone_`), from three places around C at the agent's distance
-  /// (at least 0.6 m): left of, right of and opposite where the agent stood at the put, in turn.
+  /// (at least 0.6 m): 90° to one side of where the agent stood at the put, 90° to the other, then
+  /// opposite, in turn.
   void record_hidden_put(const std::vector<std::uint8_t>& mask) {
+    static constexpr double centre_reach_cells = 30.0, zone_cells = 15.0;  // 1.5 m, 0.75 m
     hidden_put_ = false;
     const bool inside = put_receptacle_ == alfred_class("Fridge") || put_receptacle_ == alfred_class("Microwave");
     if (!inside || mask.size() != labels_.size() ||
         std::find(put_cells_.begin(), put_cells_.end(), std::uint8_t{1}) != put_cells_.end())
       return;
-    const auto cols = static_cast<std::int64_t>(map_.cols());
     double fr = 0, fc = 0;
     std::size_t fn = 0;
     for_each_pixel_cell([&](std::size_t i) { return mask[i] != 0; },
@@ -576,8 +577,8 @@ class agent {
     std::size_t cn = 0;
     if (const float* p = channel_or_null(put_receptacle_))
       for (std::size_t i = 0; i < map_.plane_size(); ++i) {
-        const double r = static_cast<double>(static_cast<std::int64_t>(i) / cols), c = static_cast<double>(static_cast<std::int64_t>(i) % cols);
-        if (p[i] > 0.0f && std::hypot(r - fr, c - fc) <= 30.0) cr += r, cc += c, ++cn;
+        const auto [r, c] = row_col(i);
+        if (p[i] > 0.0f && std::hypot(r - fr, c - fc) <= centre_reach_cells) cr += r, cc += c, ++cn;
       }
     hidden_centre_r_ = cn > 0 ? cr / static_cast<double>(cn) : fr;
     hidden_centre_c_ = cn > 0 ? cc / static_cast<double>(cn) : fc;
@@ -585,24 +586,25 @@ class agent {
     hidden_from_r_ = at.row - hidden_centre_r_;
     hidden_from_c_ = at.col - hidden_centre_c_;
     for (std::size_t i = 0; i < map_.plane_size(); ++i) {
-      const double r = static_cast<double>(static_cast<std::int64_t>(i) / cols), c = static_cast<double>(static_cast<std::int64_t>(i) % cols);
-      hidden_zone_[i] = std::hypot(r - hidden_centre_r_, c - hidden_centre_c_) <= 15.0 ? 1 : 0;
+      const auto [r, c] = row_col(i);
+      hidden_zone_[i] = std::hypot(r - hidden_centre_r_, c - hidden_centre_c_) <= zone_cells ? 1 : 0;
     }
     hidden_side_ = 0;
     hidden_put_ = true;
     set_hidden_goal();
   }
-  /// The goal disk (radius 2 cells) of the current side to look from (walk_around_hidden_put).
+  /// The goal disk (radius 2 cells) of the current side to look from (walk_around_hidden_put): the
+  /// agent's offset from the receptacle's centre at the put, rotated by 90°, −90° or 180°.
   void set_hidden_goal() {
-    static constexpr double turns[3][2] = {{0.0, 1.0}, {0.0, -1.0}, {-1.0, 0.0}};  // cos, sin: +90°, −90°, 180°
-    const double len = std::hypot(hidden_from_r_, hidden_from_c_), dist = std::max(len, 12.0);
+    static constexpr double min_distance_cells = 12.0, goal_radius_cells = 2.0;  // 0.6 m, 0.1 m
+    static constexpr double turns[3][2] = {{0.0, 1.0}, {0.0, -1.0}, {-1.0, 0.0}};  // cos, sin of the rotation
+    const double len = std::hypot(hidden_from_r_, hidden_from_c_), dist = std::max(len, min_distance_cells);
     const double ur = len > 0 ? hidden_from_r_ / len : 1.0, uc = len > 0 ? hidden_from_c_ / len : 0.0;
     const double co = turns[hidden_side_][0], si = turns[hidden_side_][1];
     const double gr = hidden_centre_r_ + dist * (co * ur - si * uc), gc = hidden_centre_c_ + dist * (si * ur + co * uc);
-    const auto cols = static_cast<std::int64_t>(map_.cols());
     for (std::size_t i = 0; i < map_.plane_size(); ++i) {
-      const double r = static_cast<double>(static_cast<std::int64_t>(i) / cols), c = static_cast<double>(static_cast<std::int64_t>(i) % cols);
-      hidden_goal_[i] = std::hypot(r - gr, c - gc) <= 2.0 ? 1 : 0;
+      const auto [r, c] = row_col(i);
+      hidden_goal_[i] = std::hypot(r - gr, c - gc) <= goal_radius_cells ? 1 : 0;
     }
   }
   /// Before each decision: once the current side's goal is deleted after a look-around that did not
@@ -617,6 +619,10 @@ class agent {
       return;
     }
     set_hidden_goal();
+  }
+  /// The row and column of map cell index `i`, as doubles.
+  [[nodiscard]] std::pair<double, double> row_col(std::size_t i) const noexcept {
+    return {static_cast<double>(i / map_.cols()), static_cast<double>(i % map_.cols())};
   }
   /// True while the pickup of the hidden put object keeps to its receptacle (walk_around_hidden_put).
   [[nodiscard]] bool hidden_repick(class_id cls) const noexcept { return hidden_put_ && cls >= 0 && cls == put_class_; }
