@@ -184,6 +184,7 @@ class agent {
     first_goal_found_decision_.reset();
     unseen_decisions_ = inserted_decisions_ = failed_pickups_ = 0;
     searched_inside_.clear();
+    open_classes_.clear();
     opened_to_search_ = no_class;
     inside_check_due_ = close_due_ = false;
     perceive(first);
@@ -275,7 +276,12 @@ class agent {
       (void)put_mask_from_frames(prev_rgb_view(), r.obs.rgb_image(),
                                  make_view(put_mask_.data(), r.obs.height_px, r.obs.width_px), frame_ws_);
     }
-    if (rep.success && last_action_.kind == action_kind::open_object) open_mask_ = last_action_.mask;
+    if (rep.success && last_action_.kind == action_kind::open_object) {
+      open_mask_ = last_action_.mask;
+      if (std::find(open_classes_.begin(), open_classes_.end(), e.target) == open_classes_.end()) open_classes_.push_back(e.target);
+    }
+    if (rep.success && last_action_.kind == action_kind::close_object)
+      open_classes_.erase(std::remove(open_classes_.begin(), open_classes_.end(), e.target), open_classes_.end());
     if (rep.delete_nearest_goal_region) delete_nearest_region(automaton_.target_class());
     if (rep.completed_subtask && opened_to_search_ != no_class) {
       const subtask& done_st = automaton_.subtasks()[*rep.completed_subtask];
@@ -682,6 +688,7 @@ class agent {
     for (const class_id r : cfg_.search_inside_receptacles) {
       if (r == cur.object || !can_hold(r, cur.object) || !region_on_map(r)) continue;
       if (failed_inside && !regions_touch(cur.object, r)) continue;
+      if (std::find(open_classes_.begin(), open_classes_.end(), r) != open_classes_.end()) continue;  // open already
       if (std::find(searched_inside_.begin(), searched_inside_.end(), r) != searched_inside_.end()) continue;
       searched_inside_.push_back(r);
       opened_to_search_ = r;
@@ -981,6 +988,7 @@ class agent {
   std::size_t failed_pickups_ = 0;
   std::size_t inserted_decisions_ = 0;  // decisions of the current subtask (given up when inserted and too many)
   std::vector<class_id> searched_inside_;
+  std::vector<class_id> open_classes_;  // classes the agent opened and has not closed since
   class_id opened_to_search_ = no_class;
   bool inside_check_due_ = false, close_due_ = false;
 };

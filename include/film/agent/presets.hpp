@@ -106,7 +106,8 @@ struct agent_config {
   /// search_inside_receptacles: Pickups of the current subtask's target that may fail before the
   /// agent opens a receptacle of that list whose map region touches (within one cell) the target's
   /// region: the target is seen but lies inside the closed receptacle (a mug behind a microwave's
-  /// glass). 0 = never. film+ uses 2.
+  /// glass). 0 = never. film+ uses 2. Neither this nor the unseen-target rule opens a class the
+  /// agent opened and has not closed since.
   std::size_t search_inside_after_failed_pickups = 0;
 };
 
