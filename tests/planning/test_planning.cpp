@@ -376,6 +376,12 @@ TEST_CASE("planning: choose_action_avoiding takes the unblocked heading nearest 
   // Every heading blocked: FILM's turn, or a turn instead of its move.
   CHECK(film::choose_action_avoiding(a, 0.0, {55, 50}, 15u, cfg) == film::action_kind::rotate_left);
   CHECK(film::choose_action_avoiding(a, 0.0, {50, 55}, 15u, cfg) == film::action_kind::rotate_right);
+  // The goal exactly behind, only the opposite heading free: the agent turns to the side FILM's
+  // rule turns there (right: FILM wraps the angle to (−180, 180], so it is +180).
+  CHECK(film::relative_goal_deg(a, 0.0, {50, 45}) == 180.0);
+  CHECK(film::choose_action(a, 0.0, {50, 45}, cfg) == film::action_kind::rotate_right);
+  CHECK(film::choose_action_avoiding(a, 0.0, {50, 45}, 1u | 2u | 8u, cfg) == film::action_kind::rotate_right);
+  CHECK(film::choose_action_avoiding(a, 270.0, {55, 50}, 1u | 4u | 8u, cfg) == film::action_kind::rotate_right);
   // Nothing blocked: FILM's rule exactly, on random goals and headings.
   const auto seed = film::testing::test_seed(31);
   INFO("seed " << seed);

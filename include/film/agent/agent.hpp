@@ -171,6 +171,7 @@ class agent {
     hidden_put_ = false;
     hidden_zone_.assign(map_.plane_size(), 0);
     hidden_goal_.assign(map_.plane_size(), 0);
+    hidden_goal_cells_.clear();
     held_class_ = put_class_ = put_receptacle_ = no_class;
     navigator_.reset();
     if (valid_instruction_) {
@@ -533,9 +534,9 @@ class agent {
     const bool was = restrict_first_;
     restrict_first_ = false;
     if (cfg_.place_second_with_first && puts_done_ >= 1 && cls >= 0 && cls == first_class_) {
-      const float* p = channel_or_null(cls);
+      const region_test in_region = region_of(cls);
       for (std::size_t i = 0; i < map_.plane_size() && !restrict_first_; ++i)
-        restrict_first_ = first_zone_[i] && region_cell(p, cls, i);
+        restrict_first_ = first_zone_[i] && in_region(i);
     }
     if (restrict_first_ != was) mask_class_.reset();  // target_mask() reads restrict_first_
   }
@@ -608,17 +609,23 @@ class agent {
     const double ur = len > 0 ? hidden_from_r_ / len : 1.0, uc = len > 0 ? hidden_from_c_ / len : 0.0;
     const double co = turns[hidden_side_][0], si = turns[hidden_side_][1];
     const double gr = hidden_centre_r_ + dist * (co * ur - si * uc), gc = hidden_centre_c_ + dist * (si * ur + co * uc);
-    for (std::size_t i = 0; i < map_.plane_size(); ++i) {
-      const auto [r, c] = row_col(i);
-      hidden_goal_[i] = std::hypot(r - gr, c - gc) <= goal_radius_cells ? 1 : 0;
-    }
+    for (const std::size_t i : hidden_goal_cells_) hidden_goal_[i] = 0;
+    hidden_goal_cells_.clear();
+    const auto rows = static_cast<double>(map_.rows()), cols = static_cast<double>(map_.cols());
+    for (double r = std::max(0.0, std::ceil(gr - goal_radius_cells)); r <= std::min(rows - 1, gr + goal_radius_cells); ++r)
+      for (double c = std::max(0.0, std::ceil(gc - goal_radius_cells)); c <= std::min(cols - 1, gc + goal_radius_cells); ++c)
+        if (std::hypot(r - gr, c - gc) <= goal_radius_cells) {
+          const auto i = static_cast<std::size_t>(r) * map_.cols() + static_cast<std::size_t>(c);
+          hidden_goal_[i] = 1;
+          hidden_goal_cells_.push_back(i);
+        }
   }
   /// Before each decision: once the current side's goal is deleted after a look-around that did not
   /// show the object, the next side; after the third, FILM's rules again.
   void advance_hidden_goal() {
     if (!hidden_repick(automaton_.target_class())) return;
-    for (std::size_t i = 0; i < map_.plane_size(); ++i)
-      if (hidden_goal_[i] && !deleted_[i]) return;
+    for (const std::size_t i : hidden_goal_cells_)
+      if (!deleted_[i]) return;
     mask_class_.reset();
     if (++hidden_side_ >= 3) {
       hidden_put_ = false;
@@ -719,47 +726,59 @@ class agent {
   }
 
   // -- goals -------------------------------------------------------------------------------
-  /// Cells of class `cls` that are not goal candidates: deleted after a look-around (§1.11), or the
-  /// placed first object of pick_two_obj_and_place while the object is the target.
-  [[nodiscard]] bool excluded(class_id cls, std::size_t i) const noexcept {
-    return deleted_[i] || (placed_[i] && cls == instruction_.object_target);
-  }
-  /// The cells of class `cls`'s region: its map channel, plus (agent_config::target_sighting) where
-  /// it was seen as the current target; nullptr / false when there is none.
+  /// The map channel of class `cls` (through FILM's aliases), nullptr when it has none.
   [[nodiscard]] const float* channel_or_null(class_id cls) const {
     const auto ch = channel_for(cls);
     return ch ? map_.channel_data(*ch) : nullptr;
   }
-  [[nodiscard]] bool sighted(class_id cls, std::size_t i) const noexcept {
-    return cfg_.target_sighting && cls == sighted_class_ && sighted_[i] != 0;
-  }
-  [[nodiscard]] bool region_cell(const float* channel, class_id cls, std::size_t i) const noexcept {
-    if (hidden_repick(cls)) return hidden_goal_[i] != 0 && !deleted_[i];  // agent_config::walk_around_hidden_put
-    return ((channel != nullptr && channel[i] > 0.0f) || sighted(cls, i)) && !excluded(cls, i) &&
-           (!restricts_to_first(cls) || first_zone_[i]);
+  /// "Is map cell i in class cls's region", with what depends only on the class decided once, for
+  /// the per-cell loops. The region: the class's channel cells, plus where it was seen as the
+  /// current target (agent_config::target_sighting); minus cells deleted after a look-around
+  /// (§1.11) and, while the object is the target, the placed first object of
+  /// pick_two_obj_and_place; within the first receptacle's zone while that restriction holds.
+  /// While a hidden put is repicked (agent_config::walk_around_hidden_put), the goal disk of the
+  /// current side instead.
+  struct region_test {
+    const agent& self;
+    const float* channel;  // nullptr when the class has no channel
+    bool hidden, sighting, first_only, placed_out;
+    /// True when no cell can be in the region (no channel, no sightings, no hidden repick).
+    [[nodiscard]] bool empty() const noexcept { return channel == nullptr && !sighting && !hidden; }
+    [[nodiscard]] bool operator()(std::size_t i) const noexcept {
+      if (hidden) return self.hidden_goal_[i] != 0 && !self.deleted_[i];
+      return ((channel != nullptr && channel[i] > 0.0f) || (sighting && self.sighted_[i] != 0)) && !self.deleted_[i] &&
+             !(placed_out && self.placed_[i]) && (!first_only || self.first_zone_[i]);
+    }
+  };
+  [[nodiscard]] region_test region_of(class_id cls) const {
+    return {*this,
+            channel_or_null(cls),
+            hidden_repick(cls),
+            cfg_.target_sighting && cls == sighted_class_,
+            restricts_to_first(cls),
+            cls == instruction_.object_target};
   }
   /// True when a cell of `a`'s region has a cell of `b`'s region among its 8 neighbours or is one.
   [[nodiscard]] bool regions_touch(class_id a, class_id b) const {
-    const float* pa = channel_or_null(a);
-    const float* pb = channel_or_null(b);
+    const region_test in_a = region_of(a), in_b = region_of(b);
     const auto rows = static_cast<std::int64_t>(map_.rows()), cols = static_cast<std::int64_t>(map_.cols());
     for (std::int64_t r = 0; r < rows; ++r)
       for (std::int64_t c = 0; c < cols; ++c) {
-        if (!region_cell(pa, a, static_cast<std::size_t>(r * cols + c))) continue;
+        if (!in_a(static_cast<std::size_t>(r * cols + c))) continue;
         for (std::int64_t dr = -1; dr <= 1; ++dr)
           for (std::int64_t dc = -1; dc <= 1; ++dc) {
             const std::int64_t rr = r + dr, cc = c + dc;
-            if (rr >= 0 && cc >= 0 && rr < rows && cc < cols && region_cell(pb, b, static_cast<std::size_t>(rr * cols + cc)))
+            if (rr >= 0 && cc >= 0 && rr < rows && cc < cols && in_b(static_cast<std::size_t>(rr * cols + cc)))
               return true;
           }
       }
     return false;
   }
   [[nodiscard]] bool region_on_map(class_id cls) const {
-    const float* p = channel_or_null(cls);
-    if (p == nullptr && !(cfg_.target_sighting && cls == sighted_class_) && !hidden_repick(cls)) return false;
+    const region_test in_region = region_of(cls);
+    if (in_region.empty()) return false;
     for (std::size_t i = 0; i < map_.plane_size(); ++i)
-      if (region_cell(p, cls, i)) return true;
+      if (in_region(i)) return true;
     return false;
   }
   /// agent_config::target_sighting: the map cells of the current target's largest instance in this
@@ -807,11 +826,11 @@ class agent {
     goal_.assign(map_.plane_size(), 0);
     if (found) {
       const class_id cls = automaton_.target_class();
-      const float* p = channel_or_null(cls);
+      const region_test in_region = region_of(cls);
       double sr = 0, sc = 0;
       std::size_t n = 0;
       for (std::size_t i = 0; i < map_.plane_size(); ++i)
-        if (region_cell(p, cls, i)) {
+        if (in_region(i)) {
           goal_[i] = 1;
           sr += static_cast<double>(i / map_.cols());
           sc += static_cast<double>(i % map_.cols());
@@ -887,13 +906,13 @@ class agent {
   /// FILM_SPEC §1.11: binarise the goal channel, dilate by disk(r), label 8-connected, and delete the
   /// component (background included, as FILM) whose mean cell is nearest the agent.
   void delete_nearest_region(class_id cls) {
-    const float* p = channel_or_null(cls);
-    if (p == nullptr && !(cfg_.target_sighting && cls == sighted_class_) && !hidden_repick(cls)) return;
+    const region_test in_region = region_of(cls);
+    if (in_region.empty()) return;
     const std::size_t rows = map_.rows(), cols = map_.cols(), n = rows * cols;
     bin_.resize(n);
     dil_.resize(n);
     lab_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) bin_[i] = region_cell(p, cls, i) ? 1 : 0;
+    for (std::size_t i = 0; i < n; ++i) bin_[i] = in_region(i) ? 1 : 0;
     dilate_disk(make_view(static_cast<const std::uint8_t*>(bin_.data()), rows, cols), make_view(dil_.data(), rows, cols),
                 cfg_.deletion_disk_radius_cells, morph_ws_);
     const std::size_t count = label_components(make_view(static_cast<const std::uint8_t*>(dil_.data()), rows, cols),
@@ -982,6 +1001,7 @@ class agent {
   // the receptacle's centre and the agent's offset from it at the put.
   bool hidden_put_ = false;
   std::vector<std::uint8_t> hidden_zone_, hidden_goal_;
+  std::vector<std::size_t> hidden_goal_cells_;  // the cells set in hidden_goal_
   double hidden_centre_r_ = 0, hidden_centre_c_ = 0, hidden_from_r_ = 0, hidden_from_c_ = 0;  // cells
   std::size_t hidden_side_ = 0;
   // agent_config::search_inside_after_failed_pickups: failed Pickups of the current subtask.

@@ -56,9 +56,10 @@ struct agent_config {
   /// Not in FILM (false = FILM). After a put into a Fridge or Microwave that left the object out of
   /// view (no pixel of its class appeared: the agent put it in from a solid side of the receptacle,
   /// where the inside cannot be seen), the pickup of that object after the state change keeps to
-  /// the receptacle: its goal region is the half of the receptacle's cells (the put mask's pixels,
-  /// projected) farther from where the agent stood at the put, so the agent walks around to another
-  /// side, and its target in view is only an instance whose pixels project onto the receptacle.
+  /// the receptacle: its goal region is a small disk on another side of the receptacle's centre, at
+  /// the agent's distance from it at the put (rotated by 90°, then −90°, then 180°; each side gives
+  /// way to the next when its goal is deleted after a look-around), so the agent walks around, and
+  /// its target in view is only an instance projecting within 0.75 m of the receptacle's centre.
   /// Without it the consecutive Pickup finds nothing in view and FILM takes another instance of the
   /// class elsewhere (a slice left on the counter) whose state did not change.
   bool walk_around_hidden_put = false;

@@ -196,20 +196,15 @@ class navigator {
       out.status = nav_status::reached;
     } else {
       out.action = choose_action(agent_p, pose.theta_deg, stg.goal, cfg_);
-      // The heading minus the short-term goal's direction, degrees in (−180, 180] (> 0: goal to the right).
-      const auto relative_goal_deg = [&] {
-        return wrap_deg(pose.theta_deg - rad_to_deg(std::atan2(static_cast<double>(stg.goal.row - agent_p.row),
-                                                               static_cast<double>(stg.goal.col - agent_p.col))));
-      };
       if (cfg_.turn_on_blocked_diagonal && collided && out.action == action_kind::move_ahead && stg.goal != agent_p) {
-        const double rel = relative_goal_deg();
+        const double rel = relative_goal_deg(agent_p, pose.theta_deg, stg.goal);
         if (std::fabs(std::fabs(rel) - cfg_.turn_threshold_deg) < 1e-9)
           out.action = rel > 0 ? action_kind::rotate_right : action_kind::rotate_left;
       }
       if (cfg_.avoid_blocked_moves) {
         const unsigned blocked = blocked_headings(pose, geo);
         if (blocked != 0) {
-          const bool blocked_here = is_blocked_move(pose, geo);
+          const bool blocked_here = (blocked & heading_bit(pose)) != 0;
           if (blocked_here && out.action == action_kind::move_ahead) ++vetoed_;
           out.action = choose_action_avoiding(agent_p, pose.theta_deg, stg.goal, blocked, cfg_);
           if (blocked_here && out.action != action_kind::move_ahead) mark_collision(pose, pose, collision_width_, cfg_, coll);
@@ -260,16 +255,22 @@ class navigator {
     int heading_deg;
     bool operator==(const blocked_move&) const = default;
   };
-  [[nodiscard]] static blocked_move blocked_key(const pose2& pose, const grid_geometry& geo) {
+  // The heading in whole degrees in [0, 360).
+  [[nodiscard]] static int heading_key(const pose2& pose) {
     const int h = static_cast<int>(std::lround(pose.theta_deg)) % 360;
-    return {geo.clamp(geo.to_cell(pose)), h < 0 ? h + 360 : h};
+    return h < 0 ? h + 360 : h;
+  }
+  [[nodiscard]] static blocked_move blocked_key(const pose2& pose, const grid_geometry& geo) {
+    return {geo.clamp(geo.to_cell(pose)), heading_key(pose)};
   }
   void remember_blocked_move(const pose2& pose, const grid_geometry& geo) {
     const blocked_move k = blocked_key(pose, geo);
     if (std::find(blocked_.begin(), blocked_.end(), k) == blocked_.end()) blocked_.push_back(k);
   }
-  [[nodiscard]] bool is_blocked_move(const pose2& pose, const grid_geometry& geo) const {
-    return std::find(blocked_.begin(), blocked_.end(), blocked_key(pose, geo)) != blocked_.end();
+  // The bit of blocked_headings() for the pose's heading; 0 off the four lattice headings.
+  [[nodiscard]] static unsigned heading_bit(const pose2& pose) {
+    const int h = heading_key(pose);
+    return h % 90 == 0 ? 1u << static_cast<unsigned>(h / 90) : 0u;
   }
   // planning_config::avoid_blocked_moves: bit k set when a MoveAhead along heading 90·k degrees
   // was blocked from the agent's cell (choose_action_avoiding()).

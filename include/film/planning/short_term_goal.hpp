@@ -169,10 +169,11 @@ template <class Distance>
   return res;
 }
 
-/// FILM's action rule (FILM_SPEC §2.6): angle to the short-term goal vs the heading; more than
-/// `turn_threshold_deg` to the left ⇒ rotate_left, to the right ⇒ rotate_right, else move_ahead.
+/// The heading minus the direction from `agent` to `stg`, in degrees wrapped to (−180, 180] as FILM
+/// wraps it (FILM_SPEC §2.6: `(angle_agent − angle_st_goal) % 360`, minus 360 above 180); > 0 = the
+/// short-term goal lies to the right. Every action rule below reads this one angle.
 /// @param theta_deg heading (0° = +col, 90° = +row).
-[[nodiscard]] inline action_kind choose_action(cell agent, double theta_deg, cell stg, const planning_config& cfg) {
+[[nodiscard]] inline double relative_goal_deg(cell agent, double theta_deg, cell stg) noexcept {
   const double goal_deg = rad_to_deg(std::atan2(static_cast<double>(stg.row - agent.row),
                                                 static_cast<double>(stg.col - agent.col)));
   const auto wrap = [](double a) {  // to (−180, 180]
@@ -181,7 +182,14 @@ template <class Distance>
     if (x > 180.0) x -= 360.0;
     return x;
   };
-  const double rel = wrap(wrap(theta_deg) - goal_deg);
+  return wrap(wrap(theta_deg) - goal_deg);
+}
+
+/// FILM's action rule (FILM_SPEC §2.6): angle to the short-term goal vs the heading; more than
+/// `turn_threshold_deg` to the left ⇒ rotate_left, to the right ⇒ rotate_right, else move_ahead.
+/// @param theta_deg heading (0° = +col, 90° = +row).
+[[nodiscard]] inline action_kind choose_action(cell agent, double theta_deg, cell stg, const planning_config& cfg) {
+  const double rel = relative_goal_deg(agent, theta_deg, stg);
   if (rel > cfg.turn_threshold_deg) return action_kind::rotate_right;
   if (rel < -cfg.turn_threshold_deg) return action_kind::rotate_left;
   return action_kind::move_ahead;
@@ -199,8 +207,7 @@ template <class Distance>
 /// @param theta_deg heading, a multiple of 90° (0° = +col, 90° = +row).
 [[nodiscard]] inline action_kind choose_action_avoiding(cell agent, double theta_deg, cell stg, unsigned blocked,
                                                         const planning_config& cfg) {
-  const double rel = wrap_deg(theta_deg - rad_to_deg(std::atan2(static_cast<double>(stg.row - agent.row),
-                                                                static_cast<double>(stg.col - agent.col))));
+  const double rel = relative_goal_deg(agent, theta_deg, stg);
   const long h = ((std::lround(theta_deg / 90.0) % 4) + 4) % 4;
   const auto is_blocked = [&](int turn) { return ((blocked >> ((h + turn / 90 + 4) % 4)) & 1u) != 0; };
   if (blocked != 0 && stg != agent) {
