@@ -247,3 +247,40 @@ TEST_CASE("alfred_import: every sink basin has a faucet behind it that cleans th
   CHECK(added > 0);
   CHECK(checked_cleaning > 0);
 }
+
+TEST_CASE("alfred_import: no fixed box reaches down into a fridge or a microwave", "[sim_episodes][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  const film::class_id fridge = film::alfred_class("Fridge"), microwave = film::alfred_class("Microwave");
+  film::sim::import_options without;
+  without.uncover_appliances = false;
+  // Boxes that overlap an appliance's box with their bottom inside it (the door covered from above).
+  const auto covering = [&](const film::sim::scene& s) {
+    std::size_t n = 0;
+    for (const auto& m : s.objects) {
+      if (m.cls != fridge && m.cls != microwave) continue;
+      for (const auto& c : s.objects) {
+        if (&c == &m || c.pickupable) continue;
+        const auto &M = m.box, &C = c.box;
+        if (C.lo.y > M.lo.y + 1e-9 && C.lo.y < M.hi.y - 1e-9 && C.hi.y > M.hi.y && C.lo.x < M.hi.x && M.lo.x < C.hi.x &&
+            C.lo.z < M.hi.z && M.lo.z < C.hi.z) {
+          UNSCOPED_INFO(m.id << " covered by " << c.id);
+          ++n;
+        }
+      }
+    }
+    return n;
+  };
+  std::size_t with_count = 0, without_count = 0, appliances = 0;
+  for (const auto& t : all_trajectories(*alfred)) {
+    INFO(t.string());
+    const auto ep = film::sim::import_alfred(t, *alfred / "layouts");
+    for (const auto& o : ep.start.objects) appliances += (o.cls == fridge || o.cls == microwave) ? 1 : 0;
+    with_count += covering(ep.start);
+    without_count += covering(film::sim::import_alfred(t, *alfred / "layouts", without).start);
+  }
+  UNSCOPED_INFO("fridges and microwaves " << appliances << "; covered from above without the option " << without_count);
+  CHECK(appliances > 100);
+  CHECK(without_count > 0);  // the case exists (e.g. FloorPlan3's SideTable over the microwave)
+  CHECK(with_count == 0);
+}

@@ -17,7 +17,8 @@
 ///   stands inside furniture, on-top receptacles are lowered under the objects that rest on them,
 ///   and openable ones open towards the interaction pose of the openable file. Every sink basin
 ///   has a faucet: a plan names only the one the expert used, so a basin without a Faucet nearby
-///   gets one behind it (`import_options::add_missing_faucets`).
+///   gets one behind it (`import_options::add_missing_faucets`). A fixed box that reaches down
+///   into a fridge's or microwave's box stands on its top instead (`import_options::uncover_appliances`).
 /// - **objects**: one per entry of `scene.object_poses`, bottom-centred at the recorded position,
 ///   with class-typical sizes; their objectIds are formatted from the position (AI2-THOR's
 ///   rounding differs from printf's in the last digit for ~0.5% of ids, so an expert id within
@@ -123,6 +124,9 @@ struct import_options {
   double faucet_offset_m = 0.2;
   /// Height of an added faucet above its basin's recorded position, metres (recorded: 0.11–0.13).
   double faucet_rise_m = 0.12;
+  /// Lift a fixed box that reaches down into a Fridge's or Microwave's box onto its top (see
+  /// import_alfred()): with class-typical sizes a wall cabinet or shelf above one would cover its door.
+  bool uncover_appliances = true;
 };
 
 namespace detail {
@@ -848,6 +852,26 @@ inline void add_blocked_cell_fillers(scene& s, std::size_t n_fixed, double heigh
       else if (best == 1) R.box.lo.x = s.objects[i].box.hi.x;
       else if (best == 2) R.box.hi.z = s.objects[i].box.lo.z;
       else if (best == 3) R.box.lo.z = s.objects[i].box.hi.z;
+    }
+  }
+
+  // Nothing stands in a fridge's or microwave's box: with class-typical sizes a wall cabinet or a
+  // shelf above one (FloorPlan3's SideTable over the microwave) would cover its door, and the
+  // agent could never see it from where the expert opened it. The box above stands on the
+  // appliance; when that would leave something it holds below its bottom, the appliance's top is
+  // cut back under it instead.
+  for (std::size_t m = 0; m < n_fixed && opt.uncover_appliances; ++m) {
+    if (s.objects[m].cls != alfred_class("Fridge") && s.objects[m].cls != alfred_class("Microwave")) continue;
+    for (std::size_t k = 0; k < n_fixed; ++k) {
+      aabb& M = s.objects[m].box;
+      aabb& C = s.objects[k].box;
+      if (k == m || !(C.lo.y > M.lo.y && C.hi.y > M.hi.y && C.lo.y < M.hi.y)) continue;
+      if (!(C.lo.x < M.hi.x && M.lo.x < C.hi.x && C.lo.z < M.hi.z && M.lo.z < C.hi.z)) continue;
+      bool holds_below = false;
+      for (std::size_t i = n_fixed; i < s.objects.size(); ++i)
+        holds_below = holds_below || (s.objects[i].parent == static_cast<std::int32_t>(k) && s.objects[i].box.lo.y < M.hi.y);
+      if (holds_below) M.hi.y = C.lo.y;
+      else C.lo.y = M.hi.y;
     }
   }
 
