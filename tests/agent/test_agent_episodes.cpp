@@ -404,3 +404,29 @@ TEST_CASE("agent episodes: an object put into the fridge or microwave out of vie
   CHECK(with.count >= 2);     // 3 with the default seed; film_eval: the 11 annotations that failed succeed
   CHECK(without.count == 0);  // every one ends with all subtasks done and the wrong instance placed
 }
+
+TEST_CASE("agent episodes: a target whose region was deleted too far away is approached again when seen elsewhere "
+          "(readmit_deleted_after_m)",
+          "[agent][e2e][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  // valid_seen trajectories whose target (a bowl, a pillow on the bed, a sink basin in its counter)
+  // is reachable only through a large goal dilation (§2.7): the agent stops 2 m away, the
+  // look-around fails, and FILM keeps the region deleted while the agent sees the target on every
+  // pass until the step limit (twelfth session).
+  const std::vector<std::string> trials{
+      "look_at_obj_in_light-Bowl-None-DeskLamp-301/trial_T20190909_150719_492274",
+      "look_at_obj_in_light-Pillow-None-DeskLamp-302/trial_T20190909_150916_682139",
+      "pick_and_place_simple-Bowl-None-CoffeeTable-201/trial_T20190907_171639_045329",
+      "pick_and_place_with_movable_recep-Spoon-Cup-SinkBasin-6/trial_T20190907_054459_336922"};
+  const auto trajs = valid_seen_trajectories(*alfred, trials);
+  const auto base = film::testing::test_seed(31);
+  INFO("base seed " << base);
+  const auto [with, without] = successes_on_and_off(trajs, *alfred, base, [](film::agent_config& c, bool on) {
+    if (!on) c.readmit_deleted_after_m = 0.0;
+  });
+  INFO("successful episodes of 4: with the rule " << with.count << with.tasks << "; without " << without.count
+       << without.tasks);
+  CHECK(with.count >= 3);
+  CHECK(without.count <= 1);
+}

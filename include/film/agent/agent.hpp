@@ -163,6 +163,8 @@ class agent {
     placed_.assign(map_.plane_size(), 0);
     sighted_.assign(map_.plane_size(), 0);
     sighted_class_ = no_class;
+    deleted_at_.reset();
+    readmissions_ = 0;
     puts_done_ = 0;
     first_cells_.assign(map_.plane_size(), 0);
     first_zone_.assign(map_.plane_size(), 0);
@@ -387,6 +389,7 @@ class agent {
     (void)projector_.project(f, pose_, map_, proj_ws_);
     map_.mark_agent(pose_);
     if (cfg_.target_sighting) record_sighting();
+    if (cfg_.readmit_deleted_after_m > 0.0) readmit_deleted();
     prev_rgb_ = obs.rgb;
   }
 
@@ -719,6 +722,8 @@ class agent {
   // The current subtask changed outside the automaton's own advance: as at a goal change.
   void new_target() {
     std::fill(deleted_.begin(), deleted_.end(), std::uint8_t{0});
+    deleted_at_.reset();
+    readmissions_ = 0;
     navigator_.new_goal();
     unseen_decisions_ = 0;
     inserted_decisions_ = 0;
@@ -796,6 +801,25 @@ class agent {
                         [&](std::size_t, cell c) {
                           if (map_.geometry().contains(c)) sighted_[map_.geometry().index(c)] = 1;
                         });
+  }
+  /// agent_config::readmit_deleted_after_m: far enough from the last deletion, the cells where the
+  /// target is seen in this frame are no longer deleted.
+  void readmit_deleted() {
+    const class_id cls = automaton_.target_class();
+    if (cls < 0 || !deleted_at_ || readmissions_ >= cfg_.readmit_deleted_limit) return;
+    if (std::hypot(pose_.x_m - deleted_at_->x_m, pose_.y_m - deleted_at_->y_m) <= cfg_.readmit_deleted_after_m) return;
+    const std::vector<std::uint8_t>& mask = frame_target_mask(cls);
+    bool readmitted = false;
+    for_each_pixel_cell([&](std::size_t i) { return mask[i] != 0; },
+                        [&](std::size_t, cell c) {
+                          if (!map_.geometry().contains(c)) return;
+                          std::uint8_t& d = deleted_[map_.geometry().index(c)];
+                          readmitted = readmitted || d != 0;
+                          d = 0;
+                        });
+    if (!readmitted) return;
+    ++readmissions_;
+    deleted_at_.reset();
   }
   /// After the first put of pick_two_obj_and_place: the object's cells within
   /// exclude_placed_radius_cells of the receptacle's region are the placed object.
@@ -932,6 +956,7 @@ class agent {
     const auto label = static_cast<std::int32_t>(best + 1);
     for (std::size_t i = 0; i < n; ++i)
       if (lab_[i] == label) deleted_[i] = 1;
+    deleted_at_ = pose_;
   }
 
   D depth_;
@@ -969,6 +994,8 @@ class agent {
   std::vector<std::uint8_t> deleted_, placed_, goal_, bin_, dil_;
   std::vector<std::uint8_t> put_cells_;  // mark_put_object()
   std::vector<std::uint8_t> sighted_;  // record_sighting(): cells where the target was seen
+  std::optional<pose2> deleted_at_;    // readmit_deleted(): where the last deletion was made
+  std::size_t readmissions_ = 0;       // readmit_deleted() since the target changed
   class_id sighted_class_ = no_class;
   std::vector<std::int32_t> prev_labels_;  // labels of the frame a put was chosen on
   class_id held_class_ = no_class, put_class_ = no_class, put_receptacle_ = no_class;  // last pickup / put

@@ -63,6 +63,15 @@ struct agent_config {
   /// Without it the consecutive Pickup finds nothing in view and FILM takes another instance of the
   /// class elsewhere (a slice left on the counter) whose state did not change.
   bool walk_around_hidden_put = false;
+  /// Not in FILM (0 = FILM: deleted cells stay deleted until the goal changes, FILM_SPEC §1.11).
+  /// Once the agent stands farther than this from where it last deleted a region of the current
+  /// target (after a look-around that did not bring the interaction), the cells where it sees the
+  /// target again are no longer deleted, at most `readmit_deleted_limit` times per target. Without
+  /// it a target whose region was reached only through a large goal dilation (§2.7), too far away
+  /// to interact with, is never approached again, although the agent sees it on every pass. Metres.
+  double readmit_deleted_after_m = 0.0;
+  /// Readmissions per target (readmit_deleted_after_m).
+  std::size_t readmit_deleted_limit = 2;
   /// Not in FILM (false = FILM: the nearest region of the receptacle class, §2.4, and its largest
   /// instance in view, §5.2). pick_two_obj_and_place, whose goal needs both objects in one
   /// receptacle: the receptacle the agent opened or put the first object into is remembered (the
@@ -162,7 +171,7 @@ namespace presets {
 /// film_alfred()): the planner's `stg_window_fallback` and `turn_on_blocked_diagonal`
 /// (docs/planning.md), the automaton's `waive_centring_after_failed_side_steps` = 2 (docs/subtask.md),
 /// `visibility_capsule_distance`, `exclude_placed_from_view`, `repick_from_state_receptacle`,
-/// `walk_around_hidden_put`,
+/// `walk_around_hidden_put`, `readmit_deleted_after_m` = 1,
 /// `place_second_with_first`, `target_sighting`, `search_inside_receptacles` = {Fridge, Microwave}
 /// with `search_inside_after_failed_pickups` = 2 (docs/agent.md), and the planner's
 /// `relaxed_obstacle_dilation` = 2, `fallback_from_first_decision`, `stop_when_blocked_near_goal`,
@@ -180,6 +189,7 @@ inline void enable_film_plus(agent_config& c) {
   c.exclude_placed_from_view = true;
   c.repick_from_state_receptacle = true;
   c.walk_around_hidden_put = true;
+  c.readmit_deleted_after_m = 1.0;
   c.place_second_with_first = true;
   c.target_sighting = true;
   c.search_inside_receptacles = {alfred_class("Fridge"), alfred_class("Microwave")};
