@@ -430,3 +430,22 @@ TEST_CASE("agent episodes: a target whose region was deleted too far away is app
   CHECK(with.count >= 3);
   CHECK(without.count <= 1);
 }
+
+TEST_CASE("agent episodes: a target seen inside a closed cabinet is picked up after opening it (failed_pickup_receptacles)",
+          "[agent][e2e][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  // A valid_seen trajectory whose spray bottle lies in a closed low cabinet and is segmented in
+  // view: every Pickup fails ("inside the closed Cabinet") until the failure limit (twelfth session).
+  const std::vector<std::string> trials{"pick_two_obj_and_place-SprayBottle-None-Toilet-402/trial_T20190910_222914_814642"};
+  const auto trajs = valid_seen_trajectories(*alfred, trials);
+  const auto base = film::testing::test_seed(37);
+  INFO("base seed " << base);
+  const auto [with, without] = successes_on_and_off(trajs, *alfred, base, [](film::agent_config& c, bool on) {
+    if (!on) c.failed_pickup_receptacles.clear();
+  });
+  INFO("successful episodes of 1: with the rule " << with.count << with.tasks << "; without " << without.count
+       << without.tasks);
+  CHECK(with.count == 1);
+  CHECK(without.count == 0);  // the Pickups fail until the failure limit
+}

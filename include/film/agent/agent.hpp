@@ -201,7 +201,7 @@ class agent {
   /// @pre !done() (otherwise the stop token is returned).
   [[nodiscard]] action act() {
     if (done()) return action::stop();
-    if (!cfg_.search_inside_receptacles.empty()) search_inside_receptacles();
+    if (opens_to_search()) search_inside_receptacles();
     if (hidden_put_) advance_hidden_goal();
     update_first_receptacle_restriction();
     decision_facts facts = facts_for(automaton_.target_class());
@@ -294,7 +294,7 @@ class agent {
         close_due_ = true;
     }
     if (rep.goal_changed) new_target();
-    if (!cfg_.search_inside_receptacles.empty() && rep.decision_complete && !rep.goal_changed) {
+    if (opens_to_search() && rep.decision_complete && !rep.goal_changed) {
       // The map is as act() saw it, unless a look-around deletion just changed it.
       const bool on_map = rep.delete_nearest_goal_region ? region_on_map(automaton_.target_class()) : target_on_map_;
       if (!on_map) ++unseen_decisions_;
@@ -664,6 +664,10 @@ class agent {
   }
 
   // -- agent_config::search_inside_receptacles (not FILM) -----------------------------------
+  /// True when either search-inside trigger is configured.
+  [[nodiscard]] bool opens_to_search() const noexcept {
+    return !cfg_.search_inside_receptacles.empty() || !cfg_.failed_pickup_receptacles.empty();
+  }
   /// Between decisions: inserts the Close of the receptacle opened to search when it is due, or the
   /// Open of a receptacle to search when the current target has been missing long enough.
   void search_inside_receptacles() {
@@ -695,16 +699,21 @@ class agent {
         return;
       if (region_on_map(cur.object)) return;
     }
-    for (const class_id r : cfg_.search_inside_receptacles) {
-      if (r == cur.object || !can_hold(r, cur.object) || !region_on_map(r)) continue;
-      if (failed_inside && !regions_touch(cur.object, r)) continue;
-      if (std::find(open_classes_.begin(), open_classes_.end(), r) != open_classes_.end()) continue;  // open already
-      if (std::find(searched_inside_.begin(), searched_inside_.end(), r) != searched_inside_.end()) continue;
+    const auto try_open = [&](class_id r) {
+      if (r == cur.object || !can_hold(r, cur.object) || !region_on_map(r)) return false;
+      if (failed_inside && !regions_touch(cur.object, r)) return false;
+      if (std::find(open_classes_.begin(), open_classes_.end(), r) != open_classes_.end()) return false;  // open already
+      if (std::find(searched_inside_.begin(), searched_inside_.end(), r) != searched_inside_.end()) return false;
       searched_inside_.push_back(r);
       opened_to_search_ = r;
       insert_subtask({r, action_kind::open_object, true});
-      return;
-    }
+      return true;
+    };
+    for (const class_id r : cfg_.search_inside_receptacles)
+      if (try_open(r)) return;
+    if (failed_inside)
+      for (const class_id r : cfg_.failed_pickup_receptacles)
+        if (try_open(r)) return;
   }
 
   /// True when a subtask after the current one opens `r` (so it must be closed before).

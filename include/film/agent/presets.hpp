@@ -119,6 +119,11 @@ struct agent_config {
   /// glass). 0 = never. film+ uses 2. Neither this nor the unseen-target rule opens a class the
   /// agent opened and has not closed since.
   std::size_t search_inside_after_failed_pickups = 0;
+  /// search_inside_after_failed_pickups: classes that rule may open besides
+  /// search_inside_receptacles (a spray bottle seen through a gap of a closed cabinet). Only the
+  /// failed-pickup rule opens them: searching every cabinet for an unseen target would cost more
+  /// than it finds. film+: {Cabinet, Drawer}.
+  std::vector<class_id> failed_pickup_receptacles{};
 };
 
 namespace presets {
@@ -173,7 +178,8 @@ namespace presets {
 /// `visibility_capsule_distance`, `exclude_placed_from_view`, `repick_from_state_receptacle`,
 /// `walk_around_hidden_put`, `readmit_deleted_after_m` = 1,
 /// `place_second_with_first`, `target_sighting`, `search_inside_receptacles` = {Fridge, Microwave}
-/// with `search_inside_after_failed_pickups` = 2 (docs/agent.md), and the planner's
+/// with `search_inside_after_failed_pickups` = 2 and `failed_pickup_receptacles` = {Cabinet, Drawer}
+/// (docs/agent.md), and the planner's
 /// `relaxed_obstacle_dilation` = 2, `fallback_from_first_decision`, `stop_when_blocked_near_goal`,
 /// `square_goal_fallback` = 18 and `avoid_blocked_moves` (docs/planning.md).
 inline void enable_film_plus(agent_config& c) {
@@ -194,6 +200,7 @@ inline void enable_film_plus(agent_config& c) {
   c.target_sighting = true;
   c.search_inside_receptacles = {alfred_class("Fridge"), alfred_class("Microwave")};
   c.search_inside_after_failed_pickups = 2;
+  c.failed_pickup_receptacles = {alfred_class("Cabinet"), alfred_class("Drawer")};
 }
 
 }  // namespace presets
