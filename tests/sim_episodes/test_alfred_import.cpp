@@ -262,8 +262,7 @@ TEST_CASE("alfred_import: no fixed box reaches down into a fridge or a microwave
       for (const auto& c : s.objects) {
         if (&c == &m || c.pickupable) continue;
         const auto &M = m.box, &C = c.box;
-        if (C.lo.y > M.lo.y + 1e-9 && C.lo.y < M.hi.y - 1e-9 && C.hi.y > M.hi.y && C.lo.x < M.hi.x && M.lo.x < C.hi.x &&
-            C.lo.z < M.hi.z && M.lo.z < C.hi.z) {
+        if (C.overlaps(M) && C.lo.y > M.lo.y && C.hi.y > M.hi.y) {
           UNSCOPED_INFO(m.id << " covered by " << c.id);
           ++n;
         }

@@ -388,8 +388,7 @@ class agent {
     f.label_to_category = label_lut_;
     (void)projector_.project(f, pose_, map_, proj_ws_);
     map_.mark_agent(pose_);
-    if (cfg_.target_sighting) record_sighting();
-    if (cfg_.readmit_deleted_after_m > 0.0) readmit_deleted();
+    project_target_in_view();
     prev_rgb_ = obs.rgb;
   }
 
@@ -614,10 +613,16 @@ class agent {
     const double gr = hidden_centre_r_ + dist * (co * ur - si * uc), gc = hidden_centre_c_ + dist * (si * ur + co * uc);
     for (const std::size_t i : hidden_goal_cells_) hidden_goal_[i] = 0;
     hidden_goal_cells_.clear();
-    const auto rows = static_cast<double>(map_.rows()), cols = static_cast<double>(map_.cols());
-    for (double r = std::max(0.0, std::ceil(gr - goal_radius_cells)); r <= std::min(rows - 1, gr + goal_radius_cells); ++r)
-      for (double c = std::max(0.0, std::ceil(gc - goal_radius_cells)); c <= std::min(cols - 1, gc + goal_radius_cells); ++c)
-        if (std::hypot(r - gr, c - gc) <= goal_radius_cells) {
+    // The disk's bounding box, clamped to the map.
+    const auto first = [](double centre) {
+      return std::max<std::int64_t>(0, static_cast<std::int64_t>(std::ceil(centre - goal_radius_cells)));
+    };
+    const auto last = [](double centre, std::size_t n) {
+      return std::min<std::int64_t>(static_cast<std::int64_t>(n) - 1, static_cast<std::int64_t>(std::floor(centre + goal_radius_cells)));
+    };
+    for (std::int64_t r = first(gr); r <= last(gr, map_.rows()); ++r)
+      for (std::int64_t c = first(gc); c <= last(gc, map_.cols()); ++c)
+        if (std::hypot(static_cast<double>(r) - gr, static_cast<double>(c) - gc) <= goal_radius_cells) {
           const auto i = static_cast<std::size_t>(r) * map_.cols() + static_cast<std::size_t>(c);
           hidden_goal_[i] = 1;
           hidden_goal_cells_.push_back(i);
@@ -795,36 +800,34 @@ class agent {
       if (in_region(i)) return true;
     return false;
   }
-  /// agent_config::target_sighting: the map cells of the current target's largest instance in this
-  /// frame (its pixels projected by depth, camera and pose), whatever FILM's height band and point
-  /// threshold let into the map. Cleared when the target class changes or its region is deleted.
-  void record_sighting() {
+  /// Once per frame, one projection of the current target's largest instance in view (its pixels
+  /// projected by depth, camera and pose) serves two options:
+  /// - agent_config::target_sighting: its map cells join the sighting plane, whatever FILM's height
+  ///   band and point threshold let into the map (cleared when the target class changes);
+  /// - agent_config::readmit_deleted_after_m: farther than that from the last deletion, its cells
+  ///   are no longer deleted (at most readmit_deleted_limit times per target).
+  void project_target_in_view() {
     const class_id cls = automaton_.target_class();
     if (cls < 0) return;
-    if (cls != sighted_class_) {
+    const bool sight = cfg_.target_sighting;
+    const bool readmit = cfg_.readmit_deleted_after_m > 0.0 && deleted_at_ && readmissions_ < cfg_.readmit_deleted_limit &&
+                         std::hypot(pose_.x_m - deleted_at_->x_m, pose_.y_m - deleted_at_->y_m) > cfg_.readmit_deleted_after_m;
+    if (sight && cls != sighted_class_) {
       std::fill(sighted_.begin(), sighted_.end(), std::uint8_t{0});
       sighted_class_ = cls;
     }
-    const std::vector<std::uint8_t>& mask = frame_target_mask(cls);
-    for_each_pixel_cell([&](std::size_t i) { return mask[i] != 0; },
-                        [&](std::size_t, cell c) {
-                          if (map_.geometry().contains(c)) sighted_[map_.geometry().index(c)] = 1;
-                        });
-  }
-  /// agent_config::readmit_deleted_after_m: far enough from the last deletion, the cells where the
-  /// target is seen in this frame are no longer deleted.
-  void readmit_deleted() {
-    const class_id cls = automaton_.target_class();
-    if (cls < 0 || !deleted_at_ || readmissions_ >= cfg_.readmit_deleted_limit) return;
-    if (std::hypot(pose_.x_m - deleted_at_->x_m, pose_.y_m - deleted_at_->y_m) <= cfg_.readmit_deleted_after_m) return;
+    if (!sight && !readmit) return;
     const std::vector<std::uint8_t>& mask = frame_target_mask(cls);
     bool readmitted = false;
     for_each_pixel_cell([&](std::size_t i) { return mask[i] != 0; },
                         [&](std::size_t, cell c) {
                           if (!map_.geometry().contains(c)) return;
-                          std::uint8_t& d = deleted_[map_.geometry().index(c)];
-                          readmitted = readmitted || d != 0;
-                          d = 0;
+                          const std::size_t k = map_.geometry().index(c);
+                          if (sight) sighted_[k] = 1;
+                          if (readmit) {
+                            readmitted = readmitted || deleted_[k] != 0;
+                            deleted_[k] = 0;
+                          }
                         });
     if (!readmitted) return;
     ++readmissions_;
@@ -1002,9 +1005,9 @@ class agent {
   std::vector<std::int32_t> label_lut_;
   std::vector<std::uint8_t> deleted_, placed_, goal_, bin_, dil_;
   std::vector<std::uint8_t> put_cells_;  // mark_put_object()
-  std::vector<std::uint8_t> sighted_;  // record_sighting(): cells where the target was seen
-  std::optional<pose2> deleted_at_;    // readmit_deleted(): where the last deletion was made
-  std::size_t readmissions_ = 0;       // readmit_deleted() since the target changed
+  std::vector<std::uint8_t> sighted_;  // project_target_in_view(): cells where the target was seen
+  std::optional<pose2> deleted_at_;    // where the last deletion was made (readmit_deleted_after_m)
+  std::size_t readmissions_ = 0;       // project_target_in_view()'s readmissions since the target changed
   class_id sighted_class_ = no_class;
   std::vector<std::int32_t> prev_labels_;  // labels of the frame a put was chosen on
   class_id held_class_ = no_class, put_class_ = no_class, put_receptacle_ = no_class;  // last pickup / put

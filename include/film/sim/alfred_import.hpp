@@ -865,8 +865,7 @@ inline void add_blocked_cell_fillers(scene& s, std::size_t n_fixed, double heigh
     for (std::size_t k = 0; k < n_fixed; ++k) {
       aabb& M = s.objects[m].box;
       aabb& C = s.objects[k].box;
-      if (k == m || !(C.lo.y > M.lo.y && C.hi.y > M.hi.y && C.lo.y < M.hi.y)) continue;
-      if (!(C.lo.x < M.hi.x && M.lo.x < C.hi.x && C.lo.z < M.hi.z && M.lo.z < C.hi.z)) continue;
+      if (k == m || !C.overlaps(M) || !(C.lo.y > M.lo.y && C.hi.y > M.hi.y)) continue;  // reaches down into M
       bool holds_below = false;
       for (std::size_t i = n_fixed; i < s.objects.size(); ++i)
         holds_below = holds_below || (s.objects[i].parent == static_cast<std::int32_t>(k) && s.objects[i].box.lo.y < M.hi.y);
