@@ -3,6 +3,7 @@
 #include <film/agent/agent.hpp>
 #include <film/agent/episode.hpp>
 #include <film/eval/runner.hpp>
+#include <film/perception/degraded.hpp>
 #include <film/perception/ground_truth.hpp>
 #include <film/search/policies.hpp>
 #include <film/sim/alfred_import.hpp>
@@ -16,6 +17,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -84,21 +86,36 @@ std::vector<std::filesystem::path> valid_seen_trajectories(const std::filesystem
   std::sort(out.begin(), out.end());
   return out;
 }
-// Runs the film+ agent (configured further by `edit`) with gt perception and language on the
-// imported episode through `make_env(sim)`; returns the task name.
-template <class Edit, class MakeEnv>
-std::string run_film_plus(const std::filesystem::path& traj, const std::filesystem::path& alfred, std::uint64_t seed,
-                          Edit&& edit, MakeEnv&& make_env) {
+// Runs the film+ agent (configured further by `edit`) with `Perception` as depth estimator and
+// segmenter (made by `perception(seed)`) and gt language on the imported episode through
+// `make_env(sim)`; returns the task name.
+template <class Perception, class MakePerception, class Edit, class MakeEnv>
+std::string run_film_plus_with(MakePerception&& perception, const std::filesystem::path& traj,
+                               const std::filesystem::path& alfred, std::uint64_t seed, Edit&& edit, MakeEnv&& make_env) {
   const auto ep = film::sim::import_alfred(traj, alfred / "layouts");
   auto cfg = film::presets::film_sim();
   film::presets::enable_film_plus(cfg);
+  if constexpr (std::is_same_v<Perception, film::degraded_perception>) {  // as film_eval --perception degraded
+    cfg.projection = film::projector_config::film_learned_depth();
+    cfg.projection.stride = 2;
+    cfg.projection.stride_offset = 1;
+  }
   edit(cfg);
-  gt_agent a(film::ground_truth_perception{}, film::ground_truth_perception{}, film::testing::instruction_parser_archetype{},
-             film::receptacle_prior_search<8>{}, cfg);
+  film::agent<Perception, Perception, film::testing::instruction_parser_archetype, film::receptacle_prior_search<8>> a(
+      perception(seed), perception(seed), film::testing::instruction_parser_archetype{}, film::receptacle_prior_search<8>{},
+      cfg);
   film::sim::simulator sim(ep.start);
   auto env = make_env(sim);
   (void)film::run_episode(env, a, ep.start.goal.sentence, film::instruction_of(ep.start.goal), seed);
   return ep.task;
+}
+// run_film_plus_with() with ground-truth perception.
+template <class Edit, class MakeEnv>
+std::string run_film_plus(const std::filesystem::path& traj, const std::filesystem::path& alfred, std::uint64_t seed,
+                          Edit&& edit, MakeEnv&& make_env) {
+  return run_film_plus_with<film::ground_truth_perception>([](std::uint64_t) { return film::ground_truth_perception{}; },
+                                                            traj, alfred, seed, std::forward<Edit>(edit),
+                                                            std::forward<MakeEnv>(make_env));
 }
 
 // The traj_data.json files of the named valid_seen trials (each must exist).
@@ -205,6 +222,35 @@ TEST_CASE("agent episodes: pick_two never picks up again the object it placed (e
   INFO("re-picked with the option: " << with.count << with.tasks << "; without: " << without.count << without.tasks);
   CHECK(with.count == 0);
   CHECK(without.count > 0);  // the case exists: the placed object is in view right after the put
+}
+
+TEST_CASE("agent episodes: under degraded perception, pick_two finds where it placed an object it did not segment "
+          "(put_cells_from_frame_change)",
+          "[agent][e2e][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  const auto base = film::testing::test_seed(41);
+  INFO("base seed " << base);
+  // With degraded perception (misses, erosion, depth noise) the segmenter often labels nothing of
+  // the object where it appeared at the first put (52 of the 124 pick_two annotations, thirteenth
+  // session), so exclude_placed_from_view has no cells and the agent may take the placed object again.
+  const auto trajs = valid_seen_trajectories(*alfred, "pick_two_obj_and_place");
+  REQUIRE(trajs.size() > 20);
+  const auto degraded = [](std::uint64_t seed) {
+    film::degraded_perception_config d;
+    d.seed = seed;
+    return film::degraded_perception(d);
+  };
+  const auto [with, without] = rule_on_and_off(trajs, base, [&](const auto& traj, std::uint64_t seed, bool on) {
+    pick_put_log log;
+    const std::string task = run_film_plus_with<film::degraded_perception>(
+        degraded, traj, *alfred, seed, [&](film::agent_config& c) { c.put_cells_from_frame_change = on; },
+        [&](film::sim::simulator& sim) { return logging_env{sim, log}; });
+    const bool repicked = log.picked.size() >= 2 && !log.placed.empty() && log.picked[1] == log.placed[0];
+    return std::pair{std::size_t{repicked ? 1u : 0u}, task};
+  });
+  INFO("re-picked with the option: " << with.count << with.tasks << "; without: " << without.count << without.tasks);
+  CHECK(with.count < without.count);
 }
 
 TEST_CASE("agent episodes: pick_two puts the second object into the receptacle of the first (place_second_with_first)",

@@ -274,7 +274,10 @@ class agent {
       // put of pick_two_obj_and_place, by exclude_placed_from_view.
       mark_put = (cfg_.repick_from_state_receptacle && changes_state(put_receptacle_)) ||
                  (cfg_.exclude_placed_from_view && mark_placed);
-      if (mark_put) prev_labels_ = labels_;  // the frame the put was chosen on
+      if (mark_put) {
+        prev_labels_ = labels_;  // the frame the put was chosen on
+        if (cfg_.put_cells_from_frame_change) put_before_rgb_ = prev_rgb_;
+      }
       put_mask_.assign(r.obs.height_px * r.obs.width_px, 0);
       (void)put_mask_from_frames(prev_rgb_view(), r.obs.rgb_image(),
                                  make_view(put_mask_.data(), r.obs.height_px, r.obs.width_px), frame_ws_);
@@ -553,10 +556,20 @@ class agent {
     put_cells_.assign(map_.plane_size(), 0);
     const class_id want = static_cast<std::size_t>(put_class_) < vocabulary_size ? alias_[static_cast<std::size_t>(put_class_)] : put_class_;
     if (prev_labels_.size() != labels_.size()) return;
-    for_each_pixel_cell([&](std::size_t i) { return labels_[i] == want && prev_labels_[i] != want; },
-                        [&](std::size_t, cell c) {
-                          if (map_.geometry().contains(c)) put_cells_[map_.geometry().index(c)] = 1;
-                        });
+    bool any = false;
+    const auto mark = [&](std::size_t, cell c) {
+      if (!map_.geometry().contains(c)) return;
+      put_cells_[map_.geometry().index(c)] = 1;
+      any = true;
+    };
+    for_each_pixel_cell([&](std::size_t i) { return labels_[i] == want && prev_labels_[i] != want; }, mark);
+    // agent_config::put_cells_from_frame_change: the segmenter did not label the object where it
+    // appeared (missed, eroded, mostly out of view); the pixels whose colour changed are where it is.
+    if (!any && cfg_.put_cells_from_frame_change && put_before_rgb_.size() == prev_rgb_.size())
+      for_each_pixel_cell([&](std::size_t i) {
+        return put_before_rgb_[3 * i] != prev_rgb_[3 * i] || put_before_rgb_[3 * i + 1] != prev_rgb_[3 * i + 1] ||
+               put_before_rgb_[3 * i + 2] != prev_rgb_[3 * i + 2];
+      }, mark);
   }
 
 
@@ -1005,6 +1018,7 @@ class agent {
   std::vector<std::int32_t> label_lut_;
   std::vector<std::uint8_t> deleted_, placed_, goal_, bin_, dil_;
   std::vector<std::uint8_t> put_cells_;  // mark_put_object()
+  std::vector<std::uint8_t> put_before_rgb_;  // the frame a put was chosen on (put_cells_from_frame_change)
   std::vector<std::uint8_t> sighted_;  // project_target_in_view(): cells where the target was seen
   std::optional<pose2> deleted_at_;    // where the last deletion was made (readmit_deleted_after_m)
   std::size_t readmissions_ = 0;       // project_target_in_view()'s readmissions since the target changed

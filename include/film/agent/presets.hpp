@@ -45,6 +45,12 @@ struct agent_config {
   /// project onto them. Without it the agent standing at the receptacle sees the object it just
   /// placed and picks it up again (the radius exclusion only changes the map goal).
   bool exclude_placed_from_view = false;
+  /// Not in FILM (false: only the segmenter's labels). Where the object appeared at a put (the
+  /// cells `exclude_placed_from_view` and `repick_from_state_receptacle` read) comes from the pixels
+  /// of its class in the frame after the put that were not in the frame before; when there are none
+  /// (the segmenter missed the object in that frame, or it landed mostly out of view), from the
+  /// pixels whose colour changed between the two frames instead.
+  bool put_cells_from_frame_change = false;
   /// Not in FILM (false = FILM: the largest instance in view, §5.2). After a put into a SinkBasin,
   /// Microwave or Fridge, the pickup of the object put there takes, among the instances in view, one
   /// whose pixels mostly project onto the cells where the object appeared at the put (pixels of its
@@ -193,6 +199,7 @@ inline void enable_film_plus(agent_config& c) {
   c.automaton.waive_centring_after_failed_side_steps = 2;
   c.visibility_capsule_distance = true;
   c.exclude_placed_from_view = true;
+  c.put_cells_from_frame_change = true;
   c.repick_from_state_receptacle = true;
   c.walk_around_hidden_put = true;
   c.readmit_deleted_after_m = 1.0;
