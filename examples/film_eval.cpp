@@ -137,7 +137,9 @@ eval_agent make_agent(const settings& s, const language_backends& language, std:
     cfg.use_search_policy = false;
     cfg.planning.semantic_policy = false;
   }
-  if (s.planner == "film+") film::presets::enable_film_plus(cfg);  // not in FILM: docs/planning.md, docs/subtask.md
+  if (s.planner == "film+")  // not in FILM: docs/planning.md, docs/subtask.md, docs/agent.md
+    film::presets::enable_film_plus(cfg, s.perception == "degraded" ? film::presets::depth_source::learned
+                                                                    : film::presets::depth_source::ground_truth);
   film::any_depth_estimator depth{film::ground_truth_perception{}};
   film::any_segmenter seg{film::ground_truth_perception{}};
   if (s.perception == "degraded") {
@@ -145,9 +147,7 @@ eval_agent make_agent(const settings& s, const language_backends& language, std:
     d.seed = seed;
     depth = film::any_depth_estimator{film::degraded_perception(d)};
     seg = film::any_segmenter{film::degraded_perception(d)};
-    cfg.projection = film::projector_config::film_learned_depth();
-    cfg.projection.stride = 2;
-    cfg.projection.stride_offset = 1;
+    film::presets::use_learned_depth(cfg);
   } else if (s.perception == "rgb") {
     seg = film::any_segmenter{film::colour_segmenter{}};
   }

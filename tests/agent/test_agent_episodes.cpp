@@ -94,12 +94,9 @@ std::string run_film_plus_with(MakePerception&& perception, const std::filesyste
                                const std::filesystem::path& alfred, std::uint64_t seed, Edit&& edit, MakeEnv&& make_env) {
   const auto ep = film::sim::import_alfred(traj, alfred / "layouts");
   auto cfg = film::presets::film_sim();
-  film::presets::enable_film_plus(cfg);
-  if constexpr (std::is_same_v<Perception, film::degraded_perception>) {  // as film_eval --perception degraded
-    cfg.projection = film::projector_config::film_learned_depth();
-    cfg.projection.stride = 2;
-    cfg.projection.stride_offset = 1;
-  }
+  constexpr bool learned = std::is_same_v<Perception, film::degraded_perception>;  // as film_eval --perception degraded
+  film::presets::enable_film_plus(cfg, learned ? film::presets::depth_source::learned : film::presets::depth_source::ground_truth);
+  if constexpr (learned) film::presets::use_learned_depth(cfg);
   edit(cfg);
   film::agent<Perception, Perception, film::testing::instruction_parser_archetype, film::receptacle_prior_search<8>> a(
       perception(seed), perception(seed), film::testing::instruction_parser_archetype{}, film::receptacle_prior_search<8>{},
@@ -108,6 +105,12 @@ std::string run_film_plus_with(MakePerception&& perception, const std::filesyste
   auto env = make_env(sim);
   (void)film::run_episode(env, a, ep.start.goal.sentence, film::instruction_of(ep.start.goal), seed);
   return ep.task;
+}
+// degraded_perception with its default knobs, seeded as film_eval seeds it (per episode).
+film::degraded_perception degraded_perception_seeded(std::uint64_t seed) {
+  film::degraded_perception_config d;
+  d.seed = seed;
+  return film::degraded_perception(d);
 }
 // run_film_plus_with() with ground-truth perception.
 template <class Edit, class MakeEnv>
@@ -236,15 +239,10 @@ TEST_CASE("agent episodes: under degraded perception, pick_two finds where it pl
   // session), so exclude_placed_from_view has no cells and the agent may take the placed object again.
   const auto trajs = valid_seen_trajectories(*alfred, "pick_two_obj_and_place");
   REQUIRE(trajs.size() > 20);
-  const auto degraded = [](std::uint64_t seed) {
-    film::degraded_perception_config d;
-    d.seed = seed;
-    return film::degraded_perception(d);
-  };
   const auto [with, without] = rule_on_and_off(trajs, base, [&](const auto& traj, std::uint64_t seed, bool on) {
     pick_put_log log;
     const std::string task = run_film_plus_with<film::degraded_perception>(
-        degraded, traj, *alfred, seed, [&](film::agent_config& c) { c.put_cells_from_frame_change = on; },
+        degraded_perception_seeded, traj, *alfred, seed, [&](film::agent_config& c) { c.put_cells_from_frame_change = on; },
         [&](film::sim::simulator& sim) { return logging_env{sim, log}; });
     const bool repicked = log.picked.size() >= 2 && !log.placed.empty() && log.picked[1] == log.placed[0];
     return std::pair{std::size_t{repicked ? 1u : 0u}, task};
@@ -494,4 +492,35 @@ TEST_CASE("agent episodes: a target seen inside a closed cabinet is picked up af
        << without.tasks);
   CHECK(with.count == 1);
   CHECK(without.count == 0);  // the Pickups fail until the failure limit
+}
+
+TEST_CASE("agent episodes: with learned depth, film+ interacts from within ALFRED's visibility distance "
+          "(film_plus_learned_depth_visibility_m)",
+          "[agent][e2e][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  // valid_seen trajectories whose degraded-perception episodes failed with "not visible (nearest
+  // pixel at 1.52-1.62 m)": the minimum of the noisy depths over the mask was under 1.5 m
+  // (thirteenth session).
+  const std::vector<std::string> trials{
+      "pick_and_place_simple-SoapBottle-None-CounterTop-417/trial_T20190910_112922_368384",
+      "pick_and_place_with_movable_recep-Fork-Mug-DiningTable-18/trial_T20190906_235214_456832",
+      "pick_and_place_with_movable_recep-Ladle-Pan-SinkBasin-4/trial_T20190908_192636_561572",
+      "pick_clean_then_place_in_recep-ButterKnife-None-CounterTop-8/trial_T20190909_105559_983897",
+      "pick_cool_then_place_in_recep-Tomato-None-CounterTop-12/trial_T20190909_063844_274181",
+      "pick_heat_then_place_in_recep-TomatoSliced-None-GarbageCan-16/trial_T20190909_004537_873323"};
+  const auto trajs = valid_seen_trajectories(*alfred, trials);
+  const auto base = film::testing::test_seed(43);
+  INFO("base seed " << base);
+  const auto [with, without] = rule_on_and_off(trajs, base, [&](const auto& traj, std::uint64_t seed, bool on) {
+    bool success = false;
+    const std::string task = run_film_plus_with<film::degraded_perception>(
+        degraded_perception_seeded, traj, *alfred, seed,
+        [&](film::agent_config& c) { c.automaton.visibility_distance_m = on ? c.automaton.visibility_distance_m : 1.5; },
+        [&](film::sim::simulator& sim) { return goal_env{sim, success}; });
+    return std::pair{std::size_t{success ? 1u : 0u}, task};
+  });
+  INFO("successful episodes of 6: at " << film::presets::film_plus_learned_depth_visibility_m << " m " << with.count
+       << with.tasks << "; at 1.5 m " << without.count << without.tasks);
+  CHECK(with.count > without.count);
 }

@@ -158,13 +158,19 @@ namespace presets {
   return c;
 }
 
-/// FILM with learned depth (thresholds 65 / 10, category values below 0.5 zeroed, FILM_SPEC Table 0).
-[[nodiscard]] inline agent_config film_alfred_learned_depth() {
-  agent_config c = film_alfred();
+/// Switches `c`'s mapper to FILM's configuration with learned depth (thresholds 65 / 10, category
+/// values below 0.5 zeroed, FILM_SPEC Table 0), keeping its frame stride.
+inline void use_learned_depth(agent_config& c) {
   const std::size_t stride = c.projection.stride, offset = c.projection.stride_offset;
   c.projection = projector_config::film_learned_depth();
   c.projection.stride = stride;
   c.projection.stride_offset = offset;
+}
+
+/// FILM with learned depth (thresholds 65 / 10, category values below 0.5 zeroed, FILM_SPEC Table 0).
+[[nodiscard]] inline agent_config film_alfred_learned_depth() {
+  agent_config c = film_alfred();
+  use_learned_depth(c);
   return c;
 }
 
@@ -178,8 +184,21 @@ namespace presets {
   return c;
 }
 
+/// Where the agent's depth comes from, for enable_film_plus().
+enum class depth_source {
+  ground_truth,  ///< the simulator's depth (FILM's "gt depth" runs)
+  learned,       ///< a depth estimator with per-pixel noise (FILM's learned depth; degraded_perception)
+};
+
+/// film+'s visibility distance with learned depth, metres (FILM: 1.5 = ALFRED's, §5.2). The
+/// automaton's test takes the minimum depth over the target mask, and the minimum of many noisy
+/// pixels lies a few σ nearer than the surface (degraded_perception's default σ at 1.5 m is 4 cm),
+/// so at 1.5 m the agent interacts from where the environment's own 1.5 m test fails.
+inline constexpr double film_plus_learned_depth_visibility_m = 1.4;
+
 /// Turns on film's options that are not FILM's rules (`film_eval --planner film+`; all off in
-/// film_alfred()): the planner's `stg_window_fallback` and `turn_on_blocked_diagonal`
+/// film_alfred()). With `depth = depth_source::learned` also the visibility test at
+/// `film_plus_learned_depth_visibility_m` (docs/agent.md). The rules: the planner's `stg_window_fallback` and `turn_on_blocked_diagonal`
 /// (docs/planning.md), the automaton's `waive_centring_after_failed_side_steps` = 2 (docs/subtask.md),
 /// `visibility_capsule_distance`, `exclude_placed_from_view`, `repick_from_state_receptacle`,
 /// `walk_around_hidden_put`, `readmit_deleted_after_m` = 1,
@@ -188,7 +207,8 @@ namespace presets {
 /// (docs/agent.md), and the planner's
 /// `relaxed_obstacle_dilation` = 2, `fallback_from_first_decision`, `stop_when_blocked_near_goal`,
 /// `square_goal_fallback` = 18 and `avoid_blocked_moves` (docs/planning.md).
-inline void enable_film_plus(agent_config& c) {
+inline void enable_film_plus(agent_config& c, depth_source depth = depth_source::ground_truth) {
+  if (depth == depth_source::learned) c.automaton.visibility_distance_m = film_plus_learned_depth_visibility_m;
   c.planning.stg_window_fallback = true;
   c.planning.stop_when_blocked_near_goal = true;
   c.planning.square_goal_fallback = 18;  // 0.9 m; 30 gave the same full split (docs/history/agent.md, ninth session)
