@@ -118,3 +118,23 @@ TEST_CASE("colour_segmenter: labels simulator frames from RGB alone, mostly as t
   REQUIRE(object_px > 1000);
   CHECK(static_cast<double>(agree) / static_cast<double>(object_px) > 0.8);
 }
+
+TEST_CASE("presets: learned depth changes the mapper's thresholds and film+'s visibility test only", "[agent][presets]") {
+  const film::agent_config fi = film::presets::film_sim();
+  film::agent_config gt = fi, learned = fi, mapped = fi;
+  film::presets::enable_film_plus(gt);
+  film::presets::enable_film_plus(learned, film::presets::depth_source::learned);
+  CHECK(fi.automaton.visibility_distance_m == 1.5);  // FILM's (ALFRED's) 1.5 m
+  CHECK(gt.automaton.visibility_distance_m == 1.5);
+  CHECK(learned.automaton.visibility_distance_m == film::presets::film_plus_learned_depth_visibility_m);
+  CHECK(learned.automaton.visibility_distance_m < 1.5);
+  CHECK(learned.exclude_placed_from_view == gt.exclude_placed_from_view);
+  film::presets::use_learned_depth(mapped);
+  const auto want = film::projector_config::film_learned_depth();
+  CHECK(mapped.projection.obstacle_threshold == want.obstacle_threshold);
+  CHECK(mapped.projection.category_threshold == want.category_threshold);
+  CHECK(mapped.projection.category_min_value == want.category_min_value);
+  CHECK(mapped.projection.stride == fi.projection.stride);  // FILM's 300 -> 150 subsampling kept
+  CHECK(mapped.projection.stride_offset == fi.projection.stride_offset);
+  CHECK(film::presets::film_alfred_learned_depth().projection.obstacle_threshold == want.obstacle_threshold);
+}
