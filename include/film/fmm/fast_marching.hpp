@@ -15,6 +15,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <limits>
 #include <span>
 
@@ -300,16 +303,32 @@ inline std::size_t count_blocked(const std::uint8_t* FILM_RESTRICT s, std::size_
 }
 
 /// States of one contiguous mask row: `s[c] = fmm_far` where `m[c] != 0`, else `fmm_mask`; returns
-/// the number of `fmm_mask` cells. One pass with byte-sized partial sums (gcc vectorises it), so
-/// the set-up does not read the states a second time to count them.
+/// the number of `fmm_mask` cells, so the set-up does not read the states a second time to count
+/// them. On x86-64, 16 cells per step with SSE2 (part of the base instruction set): gcc 12 does
+/// not vectorise the byte loop at -O2, where it took 28.6 µs per 240² solve against 3.7 µs at -O3
+/// (thirteenth session, docs/fmm.md). Elsewhere the byte loop with byte-sized partial sums.
 inline std::size_t mask_states(const std::uint8_t* FILM_RESTRICT m, std::uint8_t* FILM_RESTRICT s,
                                std::size_t n) noexcept {
   static_assert(fmm_far == 0 && fmm_mask == 3, "the branch-free state below");
-  std::size_t count = 0;
-  for (std::size_t c0 = 0; c0 < n; c0 += 255) {
+  std::size_t count = 0, c = 0;
+#if defined(__SSE2__)
+  const __m128i zero = _mm_setzero_si128(), three = _mm_set1_epi8(static_cast<char>(fmm_mask));
+  while (c + 16 <= n) {
+    __m128i blocked = zero;  // per byte: blocked cells seen, at most 255 steps
+    for (int k = 0; k < 255 && c + 16 <= n; ++k, c += 16) {
+      const __m128i is_zero = _mm_cmpeq_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(m + c)), zero);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(s + c), _mm_and_si128(is_zero, three));
+      blocked = _mm_sub_epi8(blocked, is_zero);  // is_zero is −1 per blocked byte
+    }
+    const __m128i sums = _mm_sad_epu8(blocked, zero);  // the bytes summed per 64-bit half
+    count += static_cast<std::size_t>(_mm_cvtsi128_si32(sums)) +
+             static_cast<std::size_t>(_mm_cvtsi128_si32(_mm_unpackhi_epi64(sums, sums)));
+  }
+#endif
+  for (std::size_t c0 = c; c0 < n; c0 += 255) {
     const std::size_t e = n - c0 < 255 ? n : c0 + 255;
     std::uint8_t part = 0;
-    for (std::size_t c = c0; c < e; ++c) {
+    for (c = c0; c < e; ++c) {
       const auto b = static_cast<std::uint8_t>(m[c] == 0);
       s[c] = static_cast<std::uint8_t>(b * 3);
       part = static_cast<std::uint8_t>(part + b);
