@@ -198,10 +198,11 @@ inline constexpr double film_plus_learned_depth_visibility_m = 1.4;
 
 /// Turns on film's options that are not FILM's rules (`film_eval --planner film+`; all off in
 /// film_alfred()). With `depth = depth_source::learned` also the visibility test at
-/// `film_plus_learned_depth_visibility_m` (docs/agent.md). The rules: the planner's `stg_window_fallback` and `turn_on_blocked_diagonal`
-/// (docs/planning.md), the automaton's `waive_centring_after_failed_side_steps` = 2 (docs/subtask.md),
-/// `visibility_capsule_distance`, `exclude_placed_from_view`, `repick_from_state_receptacle`,
-/// `walk_around_hidden_put`, `readmit_deleted_after_m` = 1,
+/// `film_plus_learned_depth_visibility_m` (docs/agent.md). The rules: the planner's
+/// `stg_window_fallback` and `turn_on_blocked_diagonal` (docs/planning.md), the automaton's
+/// `waive_centring_after_failed_side_steps` = 2 (docs/subtask.md),
+/// `visibility_capsule_distance`, `exclude_placed_from_view` with `put_cells_from_frame_change`,
+/// `repick_from_state_receptacle`, `walk_around_hidden_put`, `readmit_deleted_after_m` = 1,
 /// `place_second_with_first`, `target_sighting`, `search_inside_receptacles` = {Fridge, Microwave}
 /// with `search_inside_after_failed_pickups` = 2 and `failed_pickup_receptacles` = {Cabinet, Drawer}
 /// (docs/agent.md), and the planner's
