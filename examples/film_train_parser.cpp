@@ -112,6 +112,10 @@ int main(int argc, char** argv) {
   app.add_flag("--fit-combination", fit_combination,
                "with --folds: fit the source weights by the per-field log-loss (gradient descent on the cached "
                "out-of-fold scores, weights >= 0) instead of the coordinate ascent on the accuracy");
+  bool no_slice_rule = false;
+  app.add_flag("--no-step-slice-rule", no_slice_rule,
+               "parse(goal, steps) without the slicing rule (a slicing word in a step forces a sliced tuple); "
+               "with --folds, for comparing the cross-validation with and without it");
   app.add_option("--cv-errors", cv_errors, "with --folds: write the wrong goal+steps parses (selected weights) here");
   CLI11_PARSE(app, argc, argv);
   step_opt.seed = opt.seed;
@@ -148,6 +152,7 @@ int main(int argc, char** argv) {
       m.set_goal_step_weights(film::goal_step_source::all_steps, part);
       std::copy_n(w.begin() + 3 * nf, nf, part.begin());
       m.set_goal_step_weights(film::goal_step_source::each_step, part);
+      m.set_step_slice_rule(!no_slice_rule);
     };
     const auto first = [&](const std::array<double, nsrc * nf>& w) {
       std::array<double, nf> part{};
@@ -193,12 +198,14 @@ int main(int argc, char** argv) {
       };
       // Cached per held-out annotation: the goal model's score blocks and each source's unit-weight
       // contribution (step model; goal model on the last step; on all steps), so that a weight vector
-      // is scored by re-decoding only (the selection below).
+      // is scored by re-decoding only (the selection below); the slicing rule is applied at decoding
+      // (`slicing`: a step names a slicing word), not mixed into the sources.
       struct cached {
         std::vector<float> goal;
         std::array<std::vector<float>, nsrc> source;
         const film::labelled_goal* gold = nullptr;
         std::size_t model = 0;
+        bool slicing = false;
       };
       std::vector<cached> cache;
       {
@@ -209,6 +216,8 @@ int main(int argc, char** argv) {
             cached c;
             c.gold = &g;
             c.model = k;
+            c.slicing = !no_slice_rule && film::steps_name_slicing(g.steps);
+            m.set_step_slice_rule(false);
             m.field_log_probabilities(g.text, ws);
             c.goal = ws.scores;
             for (std::size_t src = 0; src < nsrc; ++src) {
@@ -219,6 +228,7 @@ int main(int argc, char** argv) {
               c.source[src] = ws.scores;
               for (std::size_t i = 0; i < c.goal.size(); ++i) c.source[src][i] -= c.goal[i];
             }
+            m.set_step_slice_rule(!no_slice_rule);
             cache.push_back(std::move(c));
           }
         }
@@ -240,6 +250,13 @@ int main(int argc, char** argv) {
                 for (std::size_t i = 0; i < n; ++i, ++k) sc[k] += wf * c.source[src][k];
               }
             }
+          if (c.slicing) {
+            const auto sliced = m.labels(film::parser_field::sliced);
+            std::size_t unsliced = 0;  // offset of the unsliced label in a type block
+            for (std::size_t f = 0; f < nf - 1; ++f) unsliced += m.labels(static_cast<film::parser_field>(f)).size();
+            unsliced += static_cast<std::size_t>(std::find(sliced.begin(), sliced.end(), 0) - sliced.begin());
+            for (std::size_t t = 0; t < film::task_type_count; ++t) sc[t * m.class_count() + unsliced] -= film::statistical_parser::step_slice_penalty;
+          }
           film::detail::tally(ev, m.decode_scores(sc), *c.gold);
         }
         return ev;

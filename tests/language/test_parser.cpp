@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <film/concepts/instruction_parser.hpp>
@@ -665,6 +666,66 @@ TEST_CASE("parser: unusual steps get a valid parse, never an error", "[language]
   CHECK(fast.parent_target == film::alfred_class("CounterTop"));
 }
 
+TEST_CASE("parser: a slicing word in the steps gives a sliced parse", "[language][parser][steps]") {
+  // The test of the rule: whole words after FILM's normalisation, in any step.
+  using steps_t = std::vector<std::string>;
+  CHECK(film::steps_name_slicing(steps_t{"Go to the counter.", "Cut the apple in front of you into three chunks."}));
+  CHECK(film::steps_name_slicing(steps_t{"SLICE the bread, then put the knife down."}));
+  CHECK(film::steps_name_slicing(steps_t{"walk to the table", "begin chopping the lettuce"}));
+  CHECK(film::steps_name_slicing(steps_t{"Dice the potato."}));
+  CHECK_FALSE(film::steps_name_slicing(steps_t{}));
+  CHECK_FALSE(film::steps_name_slicing(steps_t{"Pick up the sliced apple.", "Put the slices in the fridge."}));
+  CHECK_FALSE(film::steps_name_slicing(steps_t{"Take the shortcut to the cutlery drawer.", "slicer", "uncut"}));
+
+  auto p = shipped();
+  REQUIRE(p.step_slice_rule());
+  auto off = p;
+  off.set_step_slice_rule(false);
+  film::parser_workspace ws;
+  // Goals that do not say the object is sliced, with steps that say to cut it.
+  const std::vector<std::pair<std::string, steps_t>> cases{
+      {"Put a clean apple on the table.",
+       {"Turn right and go to the dining table.", "Pick up the big knife on the table.", "Go to the right side of the table.",
+        "Use the knife to cut the apple.", "Move to the left.", "Put the knife down.", "Move to the right.",
+        "Pick up a piece of the apple.", "Go to the sink.", "Rinse the apple in the sink.", "Go back to the table.",
+        "Put the apple on the table."}},
+      {"Place a cooked apple into a fridge.",
+       {"Walk to the table.", "Pick up the knife on the table.", "Go to the counter.", "Slice the apple on the counter.",
+        "Step back.", "Put the knife in the cabinet.", "Step forward.", "Pick up a slice of the apple.", "Go to the microwave.",
+        "Heat the apple in the microwave.", "Go to the fridge.", "Put the apple in the fridge."}},
+      {"Put a potato in a pan on the table.",
+       {"Go to the sink.", "Take the butter knife off the counter.", "Cut the potato on the counter.", "Put the knife down.",
+        "Pick up a potato slice.", "Go to the stove.", "Put the potato in the pan.", "Pick up the pan.", "Go to the table.",
+        "Put the pan on the table."}},
+      {"Put a tomato in the sink.",
+       {"Go to the counter.", "Take the butter knife.", "Chop the tomato.", "Leave the knife on the counter.",
+        "Take a tomato piece.", "Put it in the sink."}}};
+  std::size_t unsliced_without_rule = 0;
+  for (const auto& [goal, steps] : cases) {
+    INFO(goal);
+    const auto r = p.parse(goal, steps, ws);
+    CHECK(film::is_valid(r));
+    CHECK(r.object_sliced);
+    CHECK(r.confidence > 0.0);
+    CHECK(r.confidence <= 1.0);
+    // The brute-force decoder sees the same scores (field_log_probabilities() applies the rule).
+    auto ref = film::testing::reference_decode(p, goal, steps);
+    CHECK(ref.object_sliced);
+    if (!off.parse(goal, steps, ws).object_sliced) ++unsliced_without_rule;
+  }
+  // Without the rule the goal's evidence wins in some of them (3 of the 4 with the shipped model):
+  // the rule is what slices them.
+  CHECK(unsliced_without_rule >= 1);
+  // Steps without a slicing word: exactly the parse without the rule, scores included.
+  const steps_t plain{"Walk to the fridge.", "Take the apple out of the fridge.", "Go to the counter.",
+                      "Put the apple on the counter."};
+  REQUIRE_FALSE(film::steps_name_slicing(plain));
+  film::parser_workspace w1, w2;
+  p.field_log_probabilities("Put a cold apple on the counter.", plain, w1);
+  off.field_log_probabilities("Put a cold apple on the counter.", plain, w2);
+  CHECK(w1.scores == w2.scores);
+}
+
 TEST_CASE("parser: accuracy with the step instructions on ALFRED valid_seen", "[language][parser][steps][data]") {
   const auto dir = film::testing::alfred_data_dir();
   FILM_REQUIRE_DATA(dir, "ALFRED data (json_2.1.0/valid_seen)");
@@ -674,7 +735,8 @@ TEST_CASE("parser: accuracy with the step instructions on ALFRED valid_seen", "[
   const auto& p = shipped();
   REQUIRE(p.has_step_model());
   const auto ev = film::evaluate_parser_with_steps(p, goals);
-  // Measured with the shipped model: type 98.05, object 93.17, parent 93.66, mrecep 97.07, sliced 98.78,
-  // all fields 84.27 (docs/language.md). Thresholds about 2 points under.
-  check_accuracy("valid_seen goal + steps", ev, {0.96, 0.91, 0.915, 0.95, 0.965, 0.82});
+  // Measured with the shipped model: type 98.05, object 93.29, parent 93.66, mrecep 97.07, sliced 99.63,
+  // all fields 84.88 (docs/language.md; without the slicing rule sliced 98.78, all fields 84.27).
+  // Thresholds about 2 points under.
+  check_accuracy("valid_seen goal + steps", ev, {0.96, 0.91, 0.915, 0.95, 0.975, 0.825});
 }

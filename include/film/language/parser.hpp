@@ -193,6 +193,25 @@ inline void text_features(std::string_view text, std::size_t char_min, std::size
 }
 }  // namespace detail
 
+/// True when one of the step instructions contains a slicing word, whole words after FILM's
+/// normalisation (slice, slicing, cut, cutting, chop, chopping, dice, dicing: "Cut the apple in
+/// front of you into three chunks."); the test of statistical_parser::step_slice_rule().
+/// `key` and `words` are scratch space (overwritten).
+[[nodiscard]] inline bool steps_name_slicing(std::span<const std::string> steps, std::string& key, std::vector<std::string_view>& words) {
+  return std::any_of(steps.begin(), steps.end(), [&](const std::string& st) {
+    key = film_instruction_key(st);
+    detail::split_words(key, words);
+    return std::any_of(words.begin(), words.end(), detail::is_slicing_word);
+  });
+}
+
+/// As steps_name_slicing(steps, key, words) with its own scratch space.
+[[nodiscard]] inline bool steps_name_slicing(std::span<const std::string> steps) {
+  std::string key;
+  std::vector<std::string_view> words;
+  return steps_name_slicing(steps, key, words);
+}
+
 class statistical_parser;
 statistical_parser train_parser(std::span<const labelled_goal> data, const parser_training_options& options = {});
 
@@ -307,6 +326,7 @@ class statistical_parser {
     field_log_probabilities(goal, ws);
     if (steps.empty() || !step_model_) return;
     add_goal_step_scores(steps, ws);
+    if (step_slice_rule_) apply_step_slice_rule(steps, ws);
     detail::join_steps(steps, ws.step_text);
     step_model_->score_text(ws.step_text, ws, ws.step_scores);
     const std::size_t g = class_count(), sg = step_model_->class_count();
@@ -355,12 +375,39 @@ class statistical_parser {
       goal_step_weight_[static_cast<std::size_t>(source)][f] = static_cast<float>(weights[f]);
   }
 
+  /// True when parse(goal, steps) applies the slicing rule (on unless set_step_slice_rule(false)):
+  /// when a step contains a slicing word (slice, cut, chop, dice and their -ing forms, whole
+  /// words), every tuple with `object_sliced` false scores step_slice_penalty lower, so a sliced
+  /// tuple is returned whenever one is valid. Not stored in the model file.
+  [[nodiscard]] bool step_slice_rule() const noexcept { return step_slice_rule_; }
+
+  /// Turns the slicing rule of parse(goal, steps) on or off (see step_slice_rule()).
+  void set_step_slice_rule(bool on) noexcept { step_slice_rule_ = on; }
+
+  /// The score (log-probability units) the slicing rule subtracts from the unsliced label: large
+  /// enough that no combination of field scores outweighs it, finite so that the confidence stays
+  /// defined when a model has no valid sliced tuple.
+  static constexpr float step_slice_penalty = 1.0e4f;
+
   /// Fills `ws.scores` with the per-field log-probabilities of every label, without the joint
   /// decoding (for analysis): one block of class_count() values per task type t (the argument fields
   /// conditioned on t), each block the fields concatenated in parser_field order and labels() order.
   void field_log_probabilities(std::string_view goal, parser_workspace& ws) const { score_text(goal, ws, ws.scores); }
 
  private:
+  // The slicing rule (step_slice_rule()): lowers the unsliced label's score in every type block when
+  // a step names a slicing word. ALFRED's annotators say "cut"/"slice" in the steps of sliced tasks
+  // even when the goal does not ("Put a clean apple on the table."), and never in the others.
+  void apply_step_slice_rule(std::span<const std::string> steps, parser_workspace& ws) const {
+    if (!steps_name_slicing(steps, ws.goal_step_text, ws.words)) return;
+    const auto& L = labels_[static_cast<std::size_t>(parser_field::sliced)];
+    const auto unsliced = std::find(L.begin(), L.end(), label{0});
+    if (unsliced == L.end()) return;
+    const std::size_t k = offset_[static_cast<std::size_t>(parser_field::sliced)] + static_cast<std::size_t>(unsliced - L.begin());
+    const std::size_t g = class_count();
+    for (std::size_t t = 0; t < task_type_count; ++t) ws.scores[t * g + k] -= step_slice_penalty;
+  }
+
   // Adds the goal model's weighted log-probabilities of the step texts (goal_step_weight_) to ws.scores.
   void add_goal_step_scores(std::span<const std::string> steps, parser_workspace& ws) const {
     for (std::size_t src = 0; src < goal_step_source_count; ++src) {
@@ -1034,6 +1081,7 @@ class statistical_parser {
   std::array<float, parser_field_count> step_weight_{};    // per field, the weight of its log-probabilities
   std::vector<int> step_index_;                            // own label index → step model's label index or -1
   std::array<std::array<float, parser_field_count>, goal_step_source_count> goal_step_weight_{};  // goal model on step texts
+  bool step_slice_rule_ = true;                            // step_slice_rule()
   parser_workspace ws_;
 };
 

@@ -3,6 +3,8 @@
 // IWYU pragma: private, include <film/language/parser.hpp>
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -178,6 +180,17 @@ inline void stem_features(const std::vector<std::string_view>& words, const std:
 inline void conjoin(const std::vector<std::uint64_t>& base, std::size_t t, std::vector<std::uint64_t>& out) {
   out.clear();
   for (const auto h : base) out.push_back(conjoined_hash(h, t));
+}
+
+/// True for the words with which ALFRED's annotators tell the agent to slice the object in a step
+/// ("Cut the apple in front of you into three chunks", "Slice the tomato", also the noun in "pick up
+/// the apple slice"): slice, slicing, cut, cutting, chop, chopping, dice, dicing (normalised: lower
+/// case, no punctuation; not "sliced" or "slices", which the data does not need). In the 2,528
+/// train and 820 valid_seen annotations with steps of `../shared/data/alfred`, every annotation with
+/// one of them in a step belongs to a sliced task (299 of 308 sliced annotations have one).
+[[nodiscard]] inline bool is_slicing_word(std::string_view w) noexcept {
+  constexpr std::array<std::string_view, 8> words{"slice", "slicing", "cut", "cutting", "chop", "chopping", "dice", "dicing"};
+  return std::find(words.begin(), words.end(), w) != words.end();
 }
 
 }  // namespace detail
