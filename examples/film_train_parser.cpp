@@ -112,10 +112,13 @@ int main(int argc, char** argv) {
   app.add_flag("--fit-combination", fit_combination,
                "with --folds: fit the source weights by the per-field log-loss (gradient descent on the cached "
                "out-of-fold scores, weights >= 0) instead of the coordinate ascent on the accuracy");
-  bool no_slice_rule = false;
+  bool no_slice_rule = false, no_type_rule = false;
   app.add_flag("--no-step-slice-rule", no_slice_rule,
-               "parse(goal, steps) without the slicing rule (a slicing word in a step forces a sliced tuple); "
-               "with --folds, for comparing the cross-validation with and without it");
+               "parse(goal, steps) without the slicing rule (a slicing word in a step forces a sliced tuple; "
+               "film::step_rules::slicing), e.g. to compare the cross-validation with and without it");
+  app.add_flag("--no-step-type-rule", no_type_rule,
+               "parse(goal, steps) without the appliance rule (steps that never name heating, cooling or washing "
+               "rule out that type; film::step_rules::appliances)");
   app.add_option("--cv-errors", cv_errors, "with --folds: write the wrong goal+steps parses (selected weights) here");
   CLI11_PARSE(app, argc, argv);
   step_opt.seed = opt.seed;
@@ -152,7 +155,7 @@ int main(int argc, char** argv) {
       m.set_goal_step_weights(film::goal_step_source::all_steps, part);
       std::copy_n(w.begin() + 3 * nf, nf, part.begin());
       m.set_goal_step_weights(film::goal_step_source::each_step, part);
-      m.set_step_slice_rule(!no_slice_rule);
+      m.set_step_rules({.slicing = !no_slice_rule, .appliances = !no_type_rule});
     };
     const auto first = [&](const std::array<double, nsrc * nf>& w) {
       std::array<double, nf> part{};
@@ -198,14 +201,14 @@ int main(int argc, char** argv) {
       };
       // Cached per held-out annotation: the goal model's score blocks and each source's unit-weight
       // contribution (step model; goal model on the last step; on all steps), so that a weight vector
-      // is scored by re-decoding only (the selection below); the slicing rule is applied at decoding
-      // (`slicing`: a step names a slicing word), not mixed into the sources.
+      // is scored by re-decoding only (the selection below); the step rules are applied at decoding
+      // (from the annotation's step cues), not mixed into the sources.
       struct cached {
         std::vector<float> goal;
         std::array<std::vector<float>, nsrc> source;
         const film::labelled_goal* gold = nullptr;
         std::size_t model = 0;
-        bool slicing = false;
+        film::step_cues cues;
       };
       std::vector<cached> cache;
       {
@@ -216,8 +219,9 @@ int main(int argc, char** argv) {
             cached c;
             c.gold = &g;
             c.model = k;
-            c.slicing = !no_slice_rule && film::steps_name_slicing(g.steps);
-            m.set_step_slice_rule(false);
+            c.cues = film::read_step_cues(g.steps);
+            const auto rules = m.step_rules();
+            m.set_step_rules({.slicing = false, .appliances = false});
             m.field_log_probabilities(g.text, ws);
             c.goal = ws.scores;
             for (std::size_t src = 0; src < nsrc; ++src) {
@@ -228,7 +232,7 @@ int main(int argc, char** argv) {
               c.source[src] = ws.scores;
               for (std::size_t i = 0; i < c.goal.size(); ++i) c.source[src][i] -= c.goal[i];
             }
-            m.set_step_slice_rule(!no_slice_rule);
+            m.set_step_rules(rules);
             cache.push_back(std::move(c));
           }
         }
@@ -250,13 +254,7 @@ int main(int argc, char** argv) {
                 for (std::size_t i = 0; i < n; ++i, ++k) sc[k] += wf * c.source[src][k];
               }
             }
-          if (c.slicing) {
-            const auto sliced = m.labels(film::parser_field::sliced);
-            std::size_t unsliced = 0;  // offset of the unsliced label in a type block
-            for (std::size_t f = 0; f < nf - 1; ++f) unsliced += m.labels(static_cast<film::parser_field>(f)).size();
-            unsliced += static_cast<std::size_t>(std::find(sliced.begin(), sliced.end(), 0) - sliced.begin());
-            for (std::size_t t = 0; t < film::task_type_count; ++t) sc[t * m.class_count() + unsliced] -= film::statistical_parser::step_slice_penalty;
-          }
+          m.apply_step_rules(c.cues, sc);
           film::detail::tally(ev, m.decode_scores(sc), *c.gold);
         }
         return ev;

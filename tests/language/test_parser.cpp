@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <random>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -527,6 +528,7 @@ TEST_CASE("parser: the goal model reads the last step as a goal, and round-trips
   CHECK(right(p) == n_with_steps);
   // All steps joined: the scores are the goal's plus w_f × the goal model's scores of the joined text.
   auto q = p;
+  q.set_step_rules({.slicing = false, .appliances = false});  // the scores below are the sources' sum alone
   q.set_goal_step_weights(film::goal_step_source::last_step, {0, 0, 0, 0, 0, 0});
   q.set_goal_step_weights(film::goal_step_source::all_steps, {0.5, 1, 2, 0, 0, 0});
   {
@@ -666,21 +668,30 @@ TEST_CASE("parser: unusual steps get a valid parse, never an error", "[language]
   CHECK(fast.parent_target == film::alfred_class("CounterTop"));
 }
 
-TEST_CASE("parser: a slicing word in the steps gives a sliced parse", "[language][parser][steps]") {
-  // The test of the rule: whole words after FILM's normalisation, in any step.
+TEST_CASE("parser: step cues are whole words of any step", "[language][parser][steps]") {
   using steps_t = std::vector<std::string>;
-  CHECK(film::steps_name_slicing(steps_t{"Go to the counter.", "Cut the apple in front of you into three chunks."}));
-  CHECK(film::steps_name_slicing(steps_t{"SLICE the bread, then put the knife down."}));
-  CHECK(film::steps_name_slicing(steps_t{"walk to the table", "begin chopping the lettuce"}));
-  CHECK(film::steps_name_slicing(steps_t{"Dice the potato."}));
-  CHECK_FALSE(film::steps_name_slicing(steps_t{}));
-  CHECK_FALSE(film::steps_name_slicing(steps_t{"Pick up the sliced apple.", "Put the slices in the fridge."}));
-  CHECK_FALSE(film::steps_name_slicing(steps_t{"Take the shortcut to the cutlery drawer.", "slicer", "uncut"}));
+  const auto cues = [](const steps_t& s) { return film::read_step_cues(s); };
+  CHECK(cues({"Go to the counter.", "Cut the apple in front of you into three chunks."}).slicing);
+  CHECK(cues({"SLICE the bread, then put the knife down."}).slicing);
+  CHECK(cues({"walk to the table", "begin chopping the lettuce"}).slicing);
+  CHECK(cues({"Dice the potato."}).slicing);
+  CHECK(cues({}) == film::step_cues{});
+  CHECK_FALSE(cues({"Pick up the sliced apple.", "Put the slices in the fridge."}).slicing);
+  CHECK_FALSE(cues({"Take the shortcut to the cutlery drawer.", "slicer", "uncut"}).slicing);
+  CHECK(cues({"Put the apple in the microwave."}) == film::step_cues{.heating = true});
+  CHECK(cues({"Open the refrigerator, then close it."}) == film::step_cues{.cooling = true});
+  CHECK(cues({"Rinse the mug."}) == film::step_cues{.cleaning = true});
+  CHECK(cues({"Heat it", "chill it", "wash it", "cut it"}) ==
+        film::step_cues{.slicing = true, .heating = true, .cooling = true, .cleaning = true});
+  CHECK(cues({"Walk to the microwaveoven and the sinks-counter."}) == film::step_cues{});  // "microwaveoven", "sinkscounter"
+}
 
+TEST_CASE("parser: a slicing word in the steps gives a sliced parse", "[language][parser][steps]") {
+  using steps_t = std::vector<std::string>;
   auto p = shipped();
-  REQUIRE(p.step_slice_rule());
+  REQUIRE(p.step_rules() == film::step_rules{.slicing = true, .appliances = true});
   auto off = p;
-  off.set_step_slice_rule(false);
+  off.set_step_rules({.slicing = false, .appliances = true});
   film::parser_workspace ws;
   // Goals that do not say the object is sliced, with steps that say to cut it.
   const std::vector<std::pair<std::string, steps_t>> cases{
@@ -719,11 +730,54 @@ TEST_CASE("parser: a slicing word in the steps gives a sliced parse", "[language
   // Steps without a slicing word: exactly the parse without the rule, scores included.
   const steps_t plain{"Walk to the fridge.", "Take the apple out of the fridge.", "Go to the counter.",
                       "Put the apple on the counter."};
-  REQUIRE_FALSE(film::steps_name_slicing(plain));
+  REQUIRE_FALSE(film::read_step_cues(plain).slicing);
   film::parser_workspace w1, w2;
   p.field_log_probabilities("Put a cold apple on the counter.", plain, w1);
   off.field_log_probabilities("Put a cold apple on the counter.", plain, w2);
   CHECK(w1.scores == w2.scores);
+}
+
+TEST_CASE("parser: steps that never name heating, cooling or washing rule out that type", "[language][parser][steps]") {
+  using steps_t = std::vector<std::string>;
+  auto p = shipped();
+  auto off = p;
+  off.set_step_rules({.slicing = true, .appliances = false});
+  film::parser_workspace ws;
+  // Goals whose type word the steps contradict: the steps go to another appliance (or none).
+  const std::vector<std::tuple<std::string, steps_t, film::task_type>> cases{
+      {"Put a heated apple on the counter.",
+       {"Walk to the fridge.", "Take the apple out of the fridge.", "Go to the counter.", "Put the apple on the counter."},
+       film::task_type::pick_heat_then_place_in_recep},
+      {"Put a chilled mug in the cabinet.",
+       {"Go to the coffee maker.", "Pick up the mug.", "Go to the microwave.", "Heat the mug in the microwave.",
+        "Go to the cabinet.", "Put the mug in the cabinet."},
+       film::task_type::pick_cool_then_place_in_recep},
+      {"Put a washed apple on the table.",
+       {"Go to the counter.", "Pick up the apple.", "Go to the table.", "Put the apple on the table."},
+       film::task_type::pick_clean_then_place_in_recep}};
+  std::size_t ruled_type_without_rule = 0;
+  for (const auto& [goal, steps, ruled_out] : cases) {
+    INFO(goal);
+    const auto r = p.parse(goal, steps, ws);
+    CHECK(film::is_valid(r));
+    CHECK(r.type != ruled_out);
+    CHECK(film::testing::reference_decode(p, goal, steps).type != ruled_out);
+    if (off.parse(goal, steps, ws).type == ruled_out) ++ruled_type_without_rule;
+  }
+  // Without the rule the goal's type word wins in some of them: the rule is what changes the type.
+  CHECK(ruled_type_without_rule >= 1);
+  // Steps that name all three and no slicing: the rules change no score.
+  const steps_t all{"Rinse the apple in the sink.", "Heat it in the microwave.", "Chill it in the fridge.",
+                    "Put it on the table."};
+  auto none = p;
+  none.set_step_rules({.slicing = false, .appliances = false});
+  film::parser_workspace w1, w2;
+  p.field_log_probabilities("Put an apple on the table.", all, w1);
+  none.field_log_probabilities("Put an apple on the table.", all, w2);
+  CHECK(w1.scores == w2.scores);
+  std::vector<float> short_scores(3, 0.0f);
+  CHECK_THROWS_WITH(p.apply_step_rules(film::step_cues{}, short_scores),
+                    Catch::Matchers::Contains("apply_step_rules(): 3 scores, expected"));
 }
 
 TEST_CASE("parser: accuracy with the step instructions on ALFRED valid_seen", "[language][parser][steps][data]") {
@@ -735,8 +789,8 @@ TEST_CASE("parser: accuracy with the step instructions on ALFRED valid_seen", "[
   const auto& p = shipped();
   REQUIRE(p.has_step_model());
   const auto ev = film::evaluate_parser_with_steps(p, goals);
-  // Measured with the shipped model: type 98.05, object 93.29, parent 93.66, mrecep 97.07, sliced 99.63,
-  // all fields 84.88 (docs/language.md; without the slicing rule sliced 98.78, all fields 84.27).
-  // Thresholds about 2 points under.
-  check_accuracy("valid_seen goal + steps", ev, {0.96, 0.91, 0.915, 0.95, 0.975, 0.825});
+  // Measured with the shipped model: type 98.17, object 93.29, parent 93.66, mrecep 97.07, sliced 99.63,
+  // all fields 85.00 (docs/language.md; without the step rules type 98.05, sliced 98.78, all fields
+  // 84.27). Thresholds about 2 points under.
+  check_accuracy("valid_seen goal + steps", ev, {0.96, 0.91, 0.915, 0.95, 0.975, 0.83});
 }

@@ -193,24 +193,50 @@ inline void text_features(std::string_view text, std::size_t char_min, std::size
 }
 }  // namespace detail
 
-/// True when one of the step instructions contains a slicing word, whole words after FILM's
-/// normalisation (slice, slicing, cut, cutting, chop, chopping, dice, dicing: "Cut the apple in
-/// front of you into three chunks."); the test of statistical_parser::step_slice_rule().
+/// What the step instructions say outright (read_step_cues()): whether some step contains a word
+/// of each list, whole words after FILM's normalisation. The lists and their counts on ALFRED's
+/// annotations are in detail/text.hpp and docs/language.md ("Round 7").
+struct step_cues {
+  bool slicing = false;   ///< slice, cut, chop, dice and their -ing forms (detail::is_slicing_word)
+  bool heating = false;   ///< the microwave, stove, oven, heat, warm, cook, hot (detail::is_heating_word)
+  bool cooling = false;   ///< the fridge (and misspellings), freezer, cool, chill, cold (detail::is_cooling_word)
+  bool cleaning = false;  ///< the sink, basin, faucet, water, rinse, wash, clean, tub (detail::is_cleaning_word)
+  bool operator==(const step_cues&) const = default;
+};
+
+/// The step_cues of `steps` ("Cut the apple in front of you into three chunks." → slicing).
 /// `key` and `words` are scratch space (overwritten).
-[[nodiscard]] inline bool steps_name_slicing(std::span<const std::string> steps, std::string& key, std::vector<std::string_view>& words) {
-  return std::any_of(steps.begin(), steps.end(), [&](const std::string& st) {
+[[nodiscard]] inline step_cues read_step_cues(std::span<const std::string> steps, std::string& key, std::vector<std::string_view>& words) {
+  step_cues c;
+  for (const auto& st : steps) {
     key = film_instruction_key(st);
     detail::split_words(key, words);
-    return std::any_of(words.begin(), words.end(), detail::is_slicing_word);
-  });
+    for (const auto w : words) {
+      c.slicing = c.slicing || detail::is_slicing_word(w);
+      c.heating = c.heating || detail::is_heating_word(w);
+      c.cooling = c.cooling || detail::is_cooling_word(w);
+      c.cleaning = c.cleaning || detail::is_cleaning_word(w);
+    }
+  }
+  return c;
 }
 
-/// As steps_name_slicing(steps, key, words) with its own scratch space.
-[[nodiscard]] inline bool steps_name_slicing(std::span<const std::string> steps) {
+/// As read_step_cues(steps, key, words) with its own scratch space.
+[[nodiscard]] inline step_cues read_step_cues(std::span<const std::string> steps) {
   std::string key;
   std::vector<std::string_view> words;
-  return steps_name_slicing(steps, key, words);
+  return read_step_cues(steps, key, words);
 }
+
+/// Hand-written rules that parse(goal, steps) applies to the learned scores, from the step_cues
+/// (statistical_parser::set_step_rules()). Each subtracts statistical_parser::step_rule_penalty
+/// from the labels it rules out, so the joint decoding avoids them whenever a valid tuple remains.
+/// Not stored in the model file.
+struct step_rules {
+  bool slicing = true;     ///< a slicing cue rules out `object_sliced` false
+  bool appliances = true;  ///< no heating cue rules out heat, no cooling cue cool, no cleaning cue clean
+  bool operator==(const step_rules&) const = default;
+};
 
 class statistical_parser;
 statistical_parser train_parser(std::span<const labelled_goal> data, const parser_training_options& options = {});
@@ -326,7 +352,7 @@ class statistical_parser {
     field_log_probabilities(goal, ws);
     if (steps.empty() || !step_model_) return;
     add_goal_step_scores(steps, ws);
-    if (step_slice_rule_) apply_step_slice_rule(steps, ws);
+    if (step_rules_.slicing || step_rules_.appliances) apply_step_rules(read_step_cues(steps, ws.goal_step_text, ws.words), ws.scores);
     detail::join_steps(steps, ws.step_text);
     step_model_->score_text(ws.step_text, ws, ws.step_scores);
     const std::size_t g = class_count(), sg = step_model_->class_count();
@@ -375,19 +401,39 @@ class statistical_parser {
       goal_step_weight_[static_cast<std::size_t>(source)][f] = static_cast<float>(weights[f]);
   }
 
-  /// True when parse(goal, steps) applies the slicing rule (on unless set_step_slice_rule(false)):
-  /// when a step contains a slicing word (slice, cut, chop, dice and their -ing forms, whole
-  /// words), every tuple with `object_sliced` false scores step_slice_penalty lower, so a sliced
-  /// tuple is returned whenever one is valid. Not stored in the model file.
-  [[nodiscard]] bool step_slice_rule() const noexcept { return step_slice_rule_; }
+  /// The rules parse(goal, steps) applies to the scores (both on by default; see step_rules).
+  [[nodiscard]] film::step_rules step_rules() const noexcept { return step_rules_; }
 
-  /// Turns the slicing rule of parse(goal, steps) on or off (see step_slice_rule()).
-  void set_step_slice_rule(bool on) noexcept { step_slice_rule_ = on; }
+  /// Sets the rules of parse(goal, steps) (see step_rules).
+  void set_step_rules(film::step_rules rules) noexcept { step_rules_ = rules; }
 
-  /// The score (log-probability units) the slicing rule subtracts from the unsliced label: large
+  /// The score (log-probability units) a step rule subtracts from a label it rules out: large
   /// enough that no combination of field scores outweighs it, finite so that the confidence stays
-  /// defined when a model has no valid sliced tuple.
-  static constexpr float step_slice_penalty = 1.0e4f;
+  /// defined when no valid tuple escapes the rules.
+  static constexpr float step_rule_penalty = 1.0e4f;
+
+  /// Applies the step rules (step_rules()) for `cues` to score blocks laid out as
+  /// field_log_probabilities() fills them; parse(goal, steps) does this with read_step_cues(steps).
+  /// For re-decoding cached scores (film_train_parser --folds).
+  /// @throws std::invalid_argument when `scores` does not have task_type_count × class_count() values.
+  void apply_step_rules(const step_cues& cues, std::vector<float>& scores) const {
+    detail::require(scores.size() == task_type_count * class_count(), "film::statistical_parser::apply_step_rules(): ",
+                    scores.size(), " scores, expected ", task_type_count * class_count());
+    const std::size_t g = class_count();
+    const auto rule_out = [&](parser_field f, label value) {
+      const auto& L = labels_[static_cast<std::size_t>(f)];
+      const auto it = std::find(L.begin(), L.end(), value);
+      if (it == L.end()) return;
+      const std::size_t k = offset_[static_cast<std::size_t>(f)] + static_cast<std::size_t>(it - L.begin());
+      for (std::size_t t = 0; t < task_type_count; ++t) scores[t * g + k] -= step_rule_penalty;
+    };
+    if (step_rules_.slicing && cues.slicing) rule_out(parser_field::sliced, 0);
+    if (step_rules_.appliances) {
+      if (!cues.heating) rule_out(parser_field::type, static_cast<label>(task_type::pick_heat_then_place_in_recep));
+      if (!cues.cooling) rule_out(parser_field::type, static_cast<label>(task_type::pick_cool_then_place_in_recep));
+      if (!cues.cleaning) rule_out(parser_field::type, static_cast<label>(task_type::pick_clean_then_place_in_recep));
+    }
+  }
 
   /// Fills `ws.scores` with the per-field log-probabilities of every label, without the joint
   /// decoding (for analysis): one block of class_count() values per task type t (the argument fields
@@ -395,19 +441,6 @@ class statistical_parser {
   void field_log_probabilities(std::string_view goal, parser_workspace& ws) const { score_text(goal, ws, ws.scores); }
 
  private:
-  // The slicing rule (step_slice_rule()): lowers the unsliced label's score in every type block when
-  // a step names a slicing word. ALFRED's annotators say "cut"/"slice" in the steps of sliced tasks
-  // even when the goal does not ("Put a clean apple on the table."), and never in the others.
-  void apply_step_slice_rule(std::span<const std::string> steps, parser_workspace& ws) const {
-    if (!steps_name_slicing(steps, ws.goal_step_text, ws.words)) return;
-    const auto& L = labels_[static_cast<std::size_t>(parser_field::sliced)];
-    const auto unsliced = std::find(L.begin(), L.end(), label{0});
-    if (unsliced == L.end()) return;
-    const std::size_t k = offset_[static_cast<std::size_t>(parser_field::sliced)] + static_cast<std::size_t>(unsliced - L.begin());
-    const std::size_t g = class_count();
-    for (std::size_t t = 0; t < task_type_count; ++t) ws.scores[t * g + k] -= step_slice_penalty;
-  }
-
   // Adds the goal model's weighted log-probabilities of the step texts (goal_step_weight_) to ws.scores.
   void add_goal_step_scores(std::span<const std::string> steps, parser_workspace& ws) const {
     for (std::size_t src = 0; src < goal_step_source_count; ++src) {
@@ -1081,7 +1114,7 @@ class statistical_parser {
   std::array<float, parser_field_count> step_weight_{};    // per field, the weight of its log-probabilities
   std::vector<int> step_index_;                            // own label index → step model's label index or -1
   std::array<std::array<float, parser_field_count>, goal_step_source_count> goal_step_weight_{};  // goal model on step texts
-  bool step_slice_rule_ = true;                            // step_slice_rule()
+  film::step_rules step_rules_{};                          // step_rules()
   parser_workspace ws_;
 };
 

@@ -193,6 +193,39 @@ inline void conjoin(const std::vector<std::uint64_t>& base, std::size_t t, std::
   return std::find(words.begin(), words.end(), w) != words.end();
 }
 
+/// True for a word that names heating or the microwave (normalised): microwave, microwaves,
+/// microwaved, microwaving, stove, oven, heat, heats, heated, heating, warm, warmed, warming, cook,
+/// cooked, cooking, hot, nuke. The steps of all 280 heat annotations (train and valid_seen with
+/// steps) contain one.
+[[nodiscard]] inline bool is_heating_word(std::string_view w) noexcept {
+  constexpr std::array<std::string_view, 18> words{"microwave", "microwaves", "microwaved", "microwaving", "stove", "oven",
+                                                   "heat",      "heats",      "heated",     "heating",     "warm",  "warmed",
+                                                   "warming",   "cook",       "cooked",     "cooking",     "hot",   "nuke"};
+  return std::find(words.begin(), words.end(), w) != words.end();
+}
+
+/// True for a word that names cooling or the fridge (normalised): fridge, fridges, frig, frige,
+/// refrigerator, refrigerators, refridgerator, refrigerate, refrigerated, refrigerating, freezer,
+/// cool, cooled, cooling, chill, chilled, chilling, cold. The steps of 299 of the 300 cool
+/// annotations (train and valid_seen with steps) contain one.
+[[nodiscard]] inline bool is_cooling_word(std::string_view w) noexcept {
+  constexpr std::array<std::string_view, 18> words{"fridge",       "fridges",       "frig",         "frige",    "refrigerator",
+                                                   "refrigerators", "refridgerator", "refrigerate", "refrigerated",
+                                                   "refrigerating", "freezer",       "cool",         "cooled",   "cooling",
+                                                   "chill",         "chilled",       "chilling",     "cold"};
+  return std::find(words.begin(), words.end(), w) != words.end();
+}
+
+/// True for a word that names washing or the sink (normalised): sink, sinks, basin, faucet, tap,
+/// water, rinse, rinsed, rinsing, wash, washed, washing, clean, cleaned, cleaning, tub, bathtub. The
+/// steps of all 369 clean annotations (train and valid_seen with steps) contain one.
+[[nodiscard]] inline bool is_cleaning_word(std::string_view w) noexcept {
+  constexpr std::array<std::string_view, 17> words{"sink",  "sinks",   "basin",  "faucet",  "tap",     "water",
+                                                   "rinse", "rinsed",  "rinsing", "wash",   "washed",  "washing",
+                                                   "clean", "cleaned", "cleaning", "tub",   "bathtub"};
+  return std::find(words.begin(), words.end(), w) != words.end();
+}
+
 }  // namespace detail
 
 /// FILM's instruction key (FILM_SPEC §4.2): the goal sentence lower-cased (ASCII letters) with every
