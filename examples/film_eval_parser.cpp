@@ -75,15 +75,15 @@ int main(int argc, char** argv) {
   app.add_option("--errors", errors_path, "write the wrongly parsed sentences to this file");
   bool with_steps = false;
   app.add_flag("--steps", with_steps, "parse the goal with its step-by-step instructions (needs a model with a step model)");
-  bool no_slice_rule = false, no_type_rule = false;
+  bool no_slice_rule = false, no_appliance_rule = false;
   app.add_flag("--no-step-slice-rule", no_slice_rule, "with --steps: without the slicing rule (film::step_rules::slicing)");
-  app.add_flag("--no-step-type-rule", no_type_rule, "with --steps: without the appliance rule (film::step_rules::appliances)");
+  app.add_flag("--no-step-appliance-rule", no_appliance_rule, "with --steps: without the appliance rule (film::step_rules::appliances)");
   CLI11_PARSE(app, argc, argv);
   try {
     const auto goals = film::read_alfred_goals(std::filesystem::path(alfred) / "json_2.1.0" / split);
     const auto t0 = std::chrono::steady_clock::now();
     auto parser = film::statistical_parser::load(model);
-    parser.set_step_rules({.slicing = !no_slice_rule, .appliances = !no_type_rule});
+    parser.set_step_rules({.slicing = !no_slice_rule, .appliances = !no_appliance_rule});
     const auto t1 = std::chrono::steady_clock::now();
     std::printf("model %s: %zu features, %zu valid tuples, loaded in %.1f ms\n", model.c_str(), parser.feature_count(),
                 parser.valid_tuple_count(), 1e3 * std::chrono::duration<double>(t1 - t0).count());

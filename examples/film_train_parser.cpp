@@ -112,11 +112,11 @@ int main(int argc, char** argv) {
   app.add_flag("--fit-combination", fit_combination,
                "with --folds: fit the source weights by the per-field log-loss (gradient descent on the cached "
                "out-of-fold scores, weights >= 0) instead of the coordinate ascent on the accuracy");
-  bool no_slice_rule = false, no_type_rule = false;
+  bool no_slice_rule = false, no_appliance_rule = false;
   app.add_flag("--no-step-slice-rule", no_slice_rule,
                "parse(goal, steps) without the slicing rule (a slicing word in a step forces a sliced tuple; "
                "film::step_rules::slicing), e.g. to compare the cross-validation with and without it");
-  app.add_flag("--no-step-type-rule", no_type_rule,
+  app.add_flag("--no-step-appliance-rule", no_appliance_rule,
                "parse(goal, steps) without the appliance rule (steps that never name heating, cooling or washing "
                "rule out that type; film::step_rules::appliances)");
   app.add_option("--cv-errors", cv_errors, "with --folds: write the wrong goal+steps parses (selected weights) here");
@@ -155,7 +155,7 @@ int main(int argc, char** argv) {
       m.set_goal_step_weights(film::goal_step_source::all_steps, part);
       std::copy_n(w.begin() + 3 * nf, nf, part.begin());
       m.set_goal_step_weights(film::goal_step_source::each_step, part);
-      m.set_step_rules({.slicing = !no_slice_rule, .appliances = !no_type_rule});
+      m.set_step_rules({.slicing = !no_slice_rule, .appliances = !no_appliance_rule});
     };
     const auto first = [&](const std::array<double, nsrc * nf>& w) {
       std::array<double, nf> part{};
