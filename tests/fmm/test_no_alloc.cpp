@@ -8,6 +8,12 @@
 
 #include "support/film_catch.hpp"
 
+// The replacement below is malloc-backed; g++ 12 then misreads every inlined `delete` of a
+// `new`-ed block as mismatched (at -O3). The pairing is correct (both sides are replaced here).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+
 namespace {
 std::atomic<long> g_allocations{0};
 }
