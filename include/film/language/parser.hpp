@@ -197,10 +197,10 @@ inline void text_features(std::string_view text, std::size_t char_min, std::size
 /// of each list, whole words after FILM's normalisation. The lists and their counts on ALFRED's
 /// annotations are in detail/text.hpp and docs/language.md ("Round 7").
 struct step_cues {
-  bool slicing = false;   ///< slice, cut, chop, dice and their -ing forms (detail::is_slicing_word)
-  bool heating = false;   ///< the microwave, stove, oven, heat, warm, cook, hot (detail::is_heating_word)
-  bool cooling = false;   ///< the fridge (and misspellings), freezer, cool, chill, cold (detail::is_cooling_word)
-  bool cleaning = false;  ///< the sink, basin, faucet, water, rinse, wash, clean, tub (detail::is_cleaning_word)
+  bool slicing = false;   ///< slice, cut, chop, dice and their -ing forms (detail::slicing_words)
+  bool heating = false;   ///< the microwave, stove, oven, heat, warm, cook, hot (detail::heating_words)
+  bool cooling = false;   ///< the fridge (and misspellings), freezer, cool, chill, cold (detail::cooling_words)
+  bool cleaning = false;  ///< the sink, basin, faucet, water, rinse, wash, clean, tub (detail::cleaning_words)
   bool operator==(const step_cues&) const = default;
 };
 
@@ -212,10 +212,10 @@ struct step_cues {
     key = film_instruction_key(st);
     detail::split_words(key, words);
     for (const auto w : words) {
-      c.slicing = c.slicing || detail::is_slicing_word(w);
-      c.heating = c.heating || detail::is_heating_word(w);
-      c.cooling = c.cooling || detail::is_cooling_word(w);
-      c.cleaning = c.cleaning || detail::is_cleaning_word(w);
+      c.slicing = c.slicing || detail::in_word_list(detail::slicing_words, w);
+      c.heating = c.heating || detail::in_word_list(detail::heating_words, w);
+      c.cooling = c.cooling || detail::in_word_list(detail::cooling_words, w);
+      c.cleaning = c.cleaning || detail::in_word_list(detail::cleaning_words, w);
     }
   }
   return c;
@@ -279,8 +279,8 @@ class statistical_parser {
   }
 
   /// Parses a goal sentence with the annotator's step-by-step instructions (ALFRED `high_descs`,
-  /// FILM's "appended" setting). The steps' evidence comes from the step model (has_step_model());
-  /// the decoding is the same joint, constrained decoding as parse(goal), so the result is always a
+  /// FILM's "appended" setting). The steps' evidence comes from the step model (has_step_model()),
+  /// the goal model's reading of the steps and the step rules (step_rules()); the decoding is the same joint, constrained decoding as parse(goal), so the result is always a
   /// valid tuple. Empty `steps`, or a parser without a step model, give exactly parse(goal, ws).
   /// Never throws for unusual text (empty, unknown words, non-ASCII).
   /// @throws std::logic_error when the parser is empty.
@@ -346,8 +346,10 @@ class statistical_parser {
     for (std::size_t f = 0; f < parser_field_count; ++f) step_weight_[f] = static_cast<float>(weights[f]);
   }
 
-  /// As field_log_probabilities(goal, ws), plus the step model's weighted log-probabilities of the
-  /// joined `steps` (nothing added when `steps` is empty or there is no step model).
+  /// As field_log_probabilities(goal, ws), plus the steps' evidence (nothing when `steps` is empty
+  /// or there is no step model): the goal model's weighted log-probabilities of the step texts
+  /// (goal_step_weights()), the step rules (step_rules()) and the step model's weighted
+  /// log-probabilities of the joined `steps`.
   void field_log_probabilities(std::string_view goal, std::span<const std::string> steps, parser_workspace& ws) const {
     field_log_probabilities(goal, ws);
     if (steps.empty() || !step_model_) return;

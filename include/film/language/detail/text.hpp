@@ -182,48 +182,36 @@ inline void conjoin(const std::vector<std::uint64_t>& base, std::size_t t, std::
   for (const auto h : base) out.push_back(conjoined_hash(h, t));
 }
 
-/// True for the words with which ALFRED's annotators tell the agent to slice the object in a step
-/// ("Cut the apple in front of you into three chunks", "Slice the tomato", also the noun in "pick up
-/// the apple slice"): slice, slicing, cut, cutting, chop, chopping, dice, dicing (normalised: lower
-/// case, no punctuation; not "sliced" or "slices", which the data does not need). In the 2,528
-/// train and 820 valid_seen annotations with steps of `../shared/data/alfred`, every annotation with
-/// one of them in a step belongs to a sliced task (299 of 308 sliced annotations have one).
-[[nodiscard]] inline bool is_slicing_word(std::string_view w) noexcept {
-  constexpr std::array<std::string_view, 8> words{"slice", "slicing", "cut", "cutting", "chop", "chopping", "dice", "dicing"};
-  return std::find(words.begin(), words.end(), w) != words.end();
-}
+/// Words with which ALFRED's annotators tell the agent to slice the object in a step ("Cut the
+/// apple in front of you into three chunks", "Slice the tomato", also the noun in "pick up the
+/// apple slice"; normalised: lower case, no punctuation; not "sliced" or "slices", which the data
+/// does not need). In the 2,528 train and 820 valid_seen annotations with steps of
+/// `../shared/data/alfred`, every annotation with one of them in a step belongs to a sliced task
+/// (299 of 308 sliced annotations have one).
+inline constexpr std::array<std::string_view, 8> slicing_words{"slice", "slicing", "cut", "cutting", "chop", "chopping", "dice", "dicing"};
 
-/// True for a word that names heating or the microwave (normalised): microwave, microwaves,
-/// microwaved, microwaving, stove, oven, heat, heats, heated, heating, warm, warmed, warming, cook,
-/// cooked, cooking, hot, nuke. The steps of all 280 heat annotations (train and valid_seen with
-/// steps) contain one.
-[[nodiscard]] inline bool is_heating_word(std::string_view w) noexcept {
-  constexpr std::array<std::string_view, 18> words{"microwave", "microwaves", "microwaved", "microwaving", "stove", "oven",
-                                                   "heat",      "heats",      "heated",     "heating",     "warm",  "warmed",
-                                                   "warming",   "cook",       "cooked",     "cooking",     "hot",   "nuke"};
-  return std::find(words.begin(), words.end(), w) != words.end();
-}
+/// Words that name heating or the microwave (normalised). The steps of all 280 heat annotations
+/// (train and valid_seen with steps) contain one.
+inline constexpr std::array<std::string_view, 18> heating_words{
+    "microwave", "microwaves", "microwaved", "microwaving", "stove", "oven",    "heat", "heats", "heated",
+    "heating",   "warm",       "warmed",     "warming",     "cook",  "cooked", "cooking", "hot", "nuke"};
 
-/// True for a word that names cooling or the fridge (normalised): fridge, fridges, frig, frige,
-/// refrigerator, refrigerators, refridgerator, refrigerate, refrigerated, refrigerating, freezer,
-/// cool, cooled, cooling, chill, chilled, chilling, cold. The steps of 299 of the 300 cool
-/// annotations (train and valid_seen with steps) contain one.
-[[nodiscard]] inline bool is_cooling_word(std::string_view w) noexcept {
-  constexpr std::array<std::string_view, 18> words{"fridge",       "fridges",       "frig",         "frige",    "refrigerator",
-                                                   "refrigerators", "refridgerator", "refrigerate", "refrigerated",
-                                                   "refrigerating", "freezer",       "cool",         "cooled",   "cooling",
-                                                   "chill",         "chilled",       "chilling",     "cold"};
-  return std::find(words.begin(), words.end(), w) != words.end();
-}
+/// Words that name cooling or the fridge (normalised, with the annotators' misspellings). The steps
+/// of 299 of the 300 cool annotations (train and valid_seen with steps) contain one.
+inline constexpr std::array<std::string_view, 18> cooling_words{
+    "fridge",        "fridges", "frig",   "frige",   "refrigerator", "refrigerators", "refridgerator", "refrigerate", "refrigerated",
+    "refrigerating", "freezer", "cool",   "cooled",  "cooling",      "chill",         "chilled",       "chilling",    "cold"};
 
-/// True for a word that names washing or the sink (normalised): sink, sinks, basin, faucet, tap,
-/// water, rinse, rinsed, rinsing, wash, washed, washing, clean, cleaned, cleaning, tub, bathtub. The
-/// steps of all 369 clean annotations (train and valid_seen with steps) contain one.
-[[nodiscard]] inline bool is_cleaning_word(std::string_view w) noexcept {
-  constexpr std::array<std::string_view, 17> words{"sink",  "sinks",   "basin",  "faucet",  "tap",     "water",
-                                                   "rinse", "rinsed",  "rinsing", "wash",   "washed",  "washing",
-                                                   "clean", "cleaned", "cleaning", "tub",   "bathtub"};
-  return std::find(words.begin(), words.end(), w) != words.end();
+/// Words that name washing or the sink (normalised). The steps of all 369 clean annotations (train
+/// and valid_seen with steps) contain one.
+inline constexpr std::array<std::string_view, 17> cleaning_words{"sink",    "sinks",   "basin",    "faucet", "tap",    "water",
+                                                                 "rinse",   "rinsed",  "rinsing",  "wash",   "washed", "washing",
+                                                                 "clean",   "cleaned", "cleaning", "tub",    "bathtub"};
+
+/// True when `w` is one of `list`.
+template <std::size_t N>
+[[nodiscard]] constexpr bool in_word_list(const std::array<std::string_view, N>& list, std::string_view w) noexcept {
+  return std::find(list.begin(), list.end(), w) != list.end();
 }
 
 }  // namespace detail
