@@ -52,7 +52,7 @@ void bm_morphology(benchmark::State& state) {
     benchmark::DoNotOptimize(out.v.data());
     benchmark::ClobberMemory();
   }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * n * n));
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(n * n));
 }
 
 void bm_naive_dilation(benchmark::State& state) {
@@ -60,7 +60,7 @@ void bm_naive_dilation(benchmark::State& state) {
   const ref::mask in = make_mask(n);
   const auto offsets = state.range(1) == 0 ? ref::square_offsets(4) : ref::disk_offsets(4);
   for (auto _ : state) benchmark::DoNotOptimize(ref::dilate_offsets(in, offsets).v.data());
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * n * n));
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(n * n));
 }
 
 }  // namespace

@@ -55,7 +55,7 @@ void bm_project(benchmark::State& state) {
     benchmark::DoNotOptimize(map.data());
     benchmark::ClobberMemory();
   }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * size * size));
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(size * size));
   state.counters["points_used"] = static_cast<double>(used);
   state.counters["ns_per_point"] = benchmark::Counter(static_cast<double>(size * size),
                                                       benchmark::Counter::kIsIterationInvariantRate |
@@ -73,7 +73,7 @@ void bm_project_egocentric(benchmark::State& state) {
     benchmark::DoNotOptimize(proj.project_egocentric(s.frame, 0.05, film::make_view(out.data(), 2 + K, 100, 100), ws));
     benchmark::ClobberMemory();
   }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * size * size));
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(size * size));
 }
 
 }  // namespace

@@ -60,7 +60,7 @@ void bm_exploration_mask(benchmark::State& state) {
     auto rule = grid.compute_exploration_mask(film::detail::map_plane(in.map, 0), start);
     benchmark::DoNotOptimize(rule);
   }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * r.m * r.m));
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(r.m * r.m));
 }
 
 template <std::size_t N>
@@ -90,7 +90,7 @@ void search_step(benchmark::State& state) {
     auto s = policy.grid()->sample_goal(film::make_view(static_cast<const float*>(dist.data()), N, N), g);
     benchmark::DoNotOptimize(s);
   }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * r.m * r.m));
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(r.m * r.m));
 }
 // With the receptacle prior.
 template <std::size_t N>
@@ -119,7 +119,7 @@ void bm_fmm_reference(benchmark::State& state) {
     auto res = film::fast_marching(p, opt, ws, film::make_view(out.data(), r.m, r.m));
     benchmark::DoNotOptimize(res);
   }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * r.m * r.m));
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(r.m * r.m));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "support/film_catch.hpp"
+#include "support/sanitizers.hpp"
 
 // The replacement below is malloc-backed; g++ 12 then misreads every inlined `delete` of a
 // `new`-ed block as mismatched (at -O3). The pairing is correct (both sides are replaced here).
@@ -22,7 +23,7 @@ std::atomic<std::size_t> allocations{0};
 
 // AddressSanitizer owns operator new/delete; replacing them there trips its alloc-dealloc checks,
 // so the counting allocator exists (and the test runs) only in non-sanitized builds.
-#if defined(__SANITIZE_ADDRESS__)
+#if FILM_TEST_UNDER_ASAN
 #define FILM_TEST_COUNTING_NEW 0
 #else
 #define FILM_TEST_COUNTING_NEW 1

@@ -14,6 +14,7 @@
 #include "harness.hpp"
 #include "support/data.hpp"
 #include "support/film_catch.hpp"
+#include "support/sanitizers.hpp"
 
 // The replacement below is malloc-backed; g++ 12 then misreads every inlined `delete` of a
 // `new`-ed block as mismatched. The pairing is correct (both sides are replaced here).
@@ -21,24 +22,13 @@
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 #endif
 
-// AddressSanitizer owns operator new/delete (and reports the replacement as a mismatch), so the
-// counting replacement and these checks are compiled out under it.
-#if defined(__SANITIZE_ADDRESS__)
-#define SUBTASK_TEST_COUNT_ALLOCATIONS 0
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SUBTASK_TEST_COUNT_ALLOCATIONS 0
-#endif
-#endif
-#ifndef SUBTASK_TEST_COUNT_ALLOCATIONS
-#define SUBTASK_TEST_COUNT_ALLOCATIONS 1
-#endif
-
 namespace {
 std::atomic<std::size_t> allocations{0};
 }  // namespace
 
-#if SUBTASK_TEST_COUNT_ALLOCATIONS
+// AddressSanitizer owns operator new/delete (and reports the replacement as a mismatch), so the
+// counting replacement and these checks are compiled out under it.
+#if !FILM_TEST_UNDER_ASAN
 void* operator new(std::size_t n) {
   allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;

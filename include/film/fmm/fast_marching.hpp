@@ -415,7 +415,7 @@ struct fmm_core {
     const std::ptrdiff_t offs[4] = {-stride, stride, -1, 1};
     const std::int64_t drs[4] = {-1, 1, 0, 0};
     const std::int64_t dcs[4] = {0, 0, -1, 1};
-    constexpr double inf = std::numeric_limits<double>::infinity();
+    static constexpr double inf = std::numeric_limits<double>::infinity();
     const double h = m.opt.dx;  // unit speed: one cell edge costs dx
     const double two_h2 = 2.0 * h * h;
     const double cap = m.opt.max_distance;

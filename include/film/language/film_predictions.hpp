@@ -49,7 +49,11 @@ class film_prediction_parser {
                                         ": not a JSON object of sentence → prediction");
     film_prediction_parser out;
     out.table_.reserve(doc.size());
-    for (const auto& [key, v] : doc.items()) {
+    for (const auto& item : doc.items()) {
+      // Named references, not a structured binding: the lambdas below capture them, which C++20
+      // allows for bindings but clang before 16 rejects.
+      const std::string& key = item.key();
+      const nlohmann::json& v = item.value();
       const auto fail = [&](std::string_view field, std::string_view what) {
         detail::raise<std::runtime_error>("film::film_prediction_parser::load(): ", path.string(), ": entry '", key,
                                           "': field '", field, "' ", what);

@@ -101,17 +101,23 @@ template <InstructionParser P>
     "", "put a heated apple on the counter", "zzqx florp", "mets la pomme chaude sur le comptoir \xc3\xa9\xe2\x82\xac",
     "\xff\xfe broken utf-8", "   "}) {
   violations v;
+  const auto check = [&v](const std::string& s, const parsed_instruction& p) {
+    if (!(p.confidence >= 0.0 && p.confidence <= 1.0))
+      v.push_back(detail::concat("parse('", s, "'): confidence ", p.confidence, " is not in [0, 1]"));
+    for (class_id c : {p.object_target, p.parent_target, p.mrecep_target, p.toggle_target})
+      if (c != no_class && (c < 0 || static_cast<std::size_t>(c) >= alfred_class_count))
+        v.push_back(detail::concat("parse('", s, "'): class id ", c, " is not an ALFRED class"));
+  };
   for (const auto& s : sentences) {
+#if FILM_HAS_EXCEPTIONS
     try {
-      const parsed_instruction p = parser.parse(s);
-      if (!(p.confidence >= 0.0 && p.confidence <= 1.0))
-        v.push_back(detail::concat("parse('", s, "'): confidence ", p.confidence, " is not in [0, 1]"));
-      for (class_id c : {p.object_target, p.parent_target, p.mrecep_target, p.toggle_target})
-        if (c != no_class && (c < 0 || static_cast<std::size_t>(c) >= alfred_class_count))
-          v.push_back(detail::concat("parse('", s, "'): class id ", c, " is not an ALFRED class"));
+      check(s, parser.parse(s));
     } catch (const std::exception& e) {
       v.push_back(detail::concat("parse('", s, "') threw: ", e.what()));
     }
+#else
+    check(s, parser.parse(s));  // without exceptions a throwing parser aborts instead
+#endif
   }
   return v;
 }
