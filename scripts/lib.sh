@@ -10,10 +10,15 @@ FILM_PACKAGES=(
   python3 python3-numpy python3-scipy python3-skimage python3-scikit-fmm python3-torch
 )
 
-# Installs whichever of FILM_PACKAGES is missing (quiet when all are present). Needs root.
+# The second compiler, which scripts/test's sanitizer pass builds with: clang 14 and its
+# sanitizer runtimes (only recommended by clang, so named here).
+FILM_TEST_PACKAGES=(clang libclang-rt-14-dev)
+
+# Installs whichever of FILM_PACKAGES and the packages named as arguments is missing (quiet when
+# all are present). Needs root.
 film_ensure_packages() {
   local missing=() p
-  for p in "${FILM_PACKAGES[@]}"; do
+  for p in "${FILM_PACKAGES[@]}" "$@"; do
     if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
       missing+=("$p")
     fi
