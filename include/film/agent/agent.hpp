@@ -547,7 +547,10 @@ class agent {
   }
   /// The receptacles whose contents change state: SinkBasin (clean), Microwave (heat), Fridge (cool).
   [[nodiscard]] static bool changes_state(class_id c) noexcept {
-    return c >= 0 && (c == alfred_class("SinkBasin") || c == alfred_class("Microwave") || c == alfred_class("Fridge"));
+    static constexpr class_id sink = *find_alfred_class("SinkBasin");
+    static constexpr class_id microwave = *find_alfred_class("Microwave");
+    static constexpr class_id fridge = *find_alfred_class("Fridge");
+    return c == sink || c == microwave || c == fridge;
   }
   /// After a put into a state-changing receptacle (SinkBasin, Microwave, Fridge), once the frame
   /// after the put is perceived: the map cells of the pixels segmented as the put object's class
