@@ -4,6 +4,8 @@
 add_library(film_dev_flags INTERFACE)
 target_compile_options(film_dev_flags INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wconversion -Wshadow>
+  # clang checks Doxygen comments against the declarations (@param names); unknown commands are ours.
+  $<$<CXX_COMPILER_ID:Clang>:-Wdocumentation -Wno-documentation-unknown-command>
   $<$<AND:$<BOOL:${FILM_WERROR}>,$<CXX_COMPILER_ID:GNU,Clang>>:-Werror>)
 if(FILM_SANITIZE)
   # GCC 12's sanitizer instrumentation makes -Wmaybe-uninitialized fire inside libstdc++'s <regex>

@@ -59,7 +59,7 @@ struct nav_decision {
 template <class Queue = binary_heap_queue>
 class navigator {
  public:
-  /// @param rows, cols map size (FILM: 240 × 240). @param cfg validated configuration.
+  /// @param rows map rows (FILM: 240). @param cols map columns (FILM: 240). @param cfg validated configuration.
   /// @param seed seed of the wall-goal draws (FILM seeds NumPy with the step count; see docs/planning.md).
   /// @throws std::invalid_argument for an invalid configuration or an empty map.
   navigator(std::size_t rows, std::size_t cols, planning_config cfg = {}, std::uint64_t seed = 1)

@@ -267,8 +267,8 @@ inline void traversable_map_rows(strided_view<const float, 2> obstacle, const_ma
 ///  cells blocked; 5. visited cells traversable; 6. the (2·agent_clearance+1)² block around `agent`
 ///  traversable; 7. a `pad`-cell traversable border; 8. the non-traversable set dilated by a disk
 ///  of `border_dilation` and complemented.
-/// @param obstacle H×W obstacle channel (values in [0, 1]). @param collision, visited H×W masks or
-///   empty. @param agent the agent's cell (unpadded, clipped to the map). @param scratch H_p×W_p
+/// @param obstacle H×W obstacle channel (values in [0, 1]). @param collision H×W mask or empty.
+///   @param visited H×W mask or empty. @param agent the agent's cell (unpadded, clipped to the map). @param scratch H_p×W_p
 ///   scratch mask. @param ws morphology scratch.
 /// @throws std::invalid_argument for mismatched shapes.
 /// Runs in row passes whose cost grows with `obstacle_dilation` and `border_dilation`² (FILM's 4 and 1:

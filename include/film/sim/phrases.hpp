@@ -138,7 +138,8 @@ inline std::string lowercase_words(std::string_view cls) {
 inline constexpr std::size_t phrasings_per_task = 5;
 
 /// A goal sentence for a task drawn from the phrase bank (template and synonyms from `g`).
-/// @param type the task type; @param object, parent, mrecep, lamp classes (no_class when unused)
+/// @param type the task type. @param object the object class. @param parent the receptacle class.
+/// @param mrecep the movable receptacle class. @param lamp the lamp class (each no_class when unused).
 /// @param sliced the object is to be sliced ("a slice of …")
 [[nodiscard]] inline std::string goal_sentence(task_type type, class_id object, class_id parent, class_id mrecep,
                                                class_id lamp, bool sliced, rng& g) {
