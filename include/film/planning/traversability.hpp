@@ -268,8 +268,8 @@ inline void traversable_map_rows(strided_view<const float, 2> obstacle, const_ma
 ///  traversable; 7. a `pad`-cell traversable border; 8. the non-traversable set dilated by a disk
 ///  of `border_dilation` and complemented.
 /// @param obstacle H×W obstacle channel (values in [0, 1]). @param collision H×W mask or empty.
-///   @param visited H×W mask or empty. @param agent the agent's cell (unpadded, clipped to the map). @param scratch H_p×W_p
-///   scratch mask. @param ws morphology scratch.
+/// @param visited H×W mask or empty. @param agent the agent's cell (unpadded, clipped to the map).
+/// @param scratch H_p×W_p scratch mask. @param ws morphology scratch.
 /// @throws std::invalid_argument for mismatched shapes.
 /// Runs in row passes whose cost grows with `obstacle_dilation` and `border_dilation`² (FILM's 4 and 1:
 /// about a dozen passes over the map); views with a column stride other than 1 or dilations above 8
