@@ -9,6 +9,9 @@
 #include <film/testing/conformance.hpp>
 
 #include <cmath>
+#include <cstdint>
+#include <utility>
+#include <vector>
 
 #include "support/data.hpp"
 #include "support/film_catch.hpp"
@@ -117,6 +120,46 @@ TEST_CASE("colour_segmenter: labels simulator frames from RGB alone, mostly as t
   CAPTURE(object_px, agree, background, false_pos);
   REQUIRE(object_px > 1000);
   CHECK(static_cast<double>(agree) / static_cast<double>(object_px) > 0.8);
+}
+
+TEST_CASE("colour_segmenter: every class's colour is read back as that class over film::sim's light range", "[agent][perception]") {
+  // film::sim lights a face by 0.5-1.0 and dims it with distance (1 / (1 + 0.04 d)); the look-up must
+  // not depend on the light. The lit colour of a toggleable class (a lamp switched on) too. (When the
+  // segmenter kept a lit colour for every class, a dim Spatula read as a "lit Apple".)
+  const std::vector<double> lights = {1.0, 0.8, 0.6, 0.4};
+  std::vector<std::pair<film::class_id, bool>> cases;  // class, lit
+  for (std::size_t c = 0; c < film::alfred_class_count; ++c) {
+    const auto cls = static_cast<film::class_id>(c);
+    cases.emplace_back(cls, false);
+    if (film::sim::make_object(cls, film::sim::aabb{}).toggleable) cases.emplace_back(cls, true);
+  }
+  film::observation o;
+  o.height_px = cases.size();
+  o.width_px = lights.size();
+  o.rgb.resize(o.height_px * o.width_px * 3);
+  for (std::size_t r = 0; r < cases.size(); ++r) {
+    film::sim::scene_object obj = film::sim::make_object(cases[r].first, film::sim::aabb{});
+    obj.is_on = cases[r].second;
+    const auto base = film::sim::state_color(obj);
+    for (std::size_t j = 0; j < lights.size(); ++j)
+      for (std::size_t ch = 0; ch < 3; ++ch)
+        o.rgb[(r * lights.size() + j) * 3 + ch] = static_cast<std::uint8_t>(std::lround(base[ch] * lights[j]));
+  }
+  const std::size_t n = o.height_px * o.width_px;
+  std::vector<std::int32_t> labels(n), ids(n);
+  film::colour_segmenter seg;
+  seg.segment(o, {film::make_view(labels.data(), o.height_px, o.width_px), film::make_view(ids.data(), o.height_px, o.width_px)});
+  std::size_t wrong = 0;
+  for (std::size_t r = 0; r < cases.size(); ++r)
+    for (std::size_t j = 0; j < lights.size(); ++j) {
+      const std::int32_t got = labels[r * lights.size() + j];
+      if (got == cases[r].first) continue;
+      ++wrong;
+      UNSCOPED_INFO(film::alfred_class_name(cases[r].first) << (cases[r].second ? " (lit)" : "") << " at light " << lights[j]
+                                                            << " read as " << (got < 0 ? "nothing" : film::alfred_class_name(got)));
+    }
+  CAPTURE(cases.size(), lights.size());
+  CHECK(wrong == 0);
 }
 
 TEST_CASE("presets: learned depth changes the mapper's thresholds and film+'s visibility test only", "[agent][presets]") {

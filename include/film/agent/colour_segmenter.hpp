@@ -36,8 +36,9 @@ struct colour_segmenter_options {
   std::uint8_t min_brightness = 24; ///< pixels whose brightest channel is below this are left unlabelled
 };
 
-/// RGB → class look-up segmenter over film::sim's palette (see the file comment). The 2^18-entry
-/// look-up table over 6-bit colours is built once per process (thread-safe) and shared.
+/// RGB → class look-up segmenter over film::sim's palette (see the file comment). The 2^21-entry
+/// look-up table over 7-bit colours (1 byte per entry) is built once per process (thread-safe) and
+/// shared.
 class colour_segmenter {
  public:
   explicit colour_segmenter(colour_segmenter_options options = {}) : opt_(options), lut_(table(options)) {}
@@ -89,7 +90,9 @@ class colour_segmenter {
   }
 
  private:
-  static constexpr std::size_t bits = 6;
+  // Bits kept per channel. With 6, the rounding of dim colours moved their chromaticity onto a
+  // neighbour's (a lit Faucet at 40 % light read as an ArmChair).
+  static constexpr std::size_t bits = 7;
   [[nodiscard]] static std::size_t key(std::uint8_t r, std::uint8_t g, std::uint8_t b) noexcept {
     return (static_cast<std::size_t>(r >> (8 - bits)) << (2 * bits)) | (static_cast<std::size_t>(g >> (8 - bits)) << bits) |
            static_cast<std::size_t>(b >> (8 - bits));
@@ -102,14 +105,19 @@ class colour_segmenter {
     const double m = std::max({r, g, b, 1e-9});
     return {r / m, g / m, b / m};
   }
-  [[nodiscard]] static std::vector<class_id> build(const colour_segmenter_options& opt) {
+  // One byte per entry (class ids fit: 115 classes, −1 = none): 2 MB at 7 bits per channel.
+  using table_entry = std::int8_t;
+  static_assert(alfred_class_count <= 127, "film::colour_segmenter: class ids must fit its 1-byte table");
+  [[nodiscard]] static std::vector<table_entry> build(const colour_segmenter_options& opt) {
     std::vector<entry> palette;
     for (std::size_t c = 0; c < alfred_class_count; ++c) {
       const auto cls = static_cast<class_id>(c);
       const auto col = sim::class_color(cls);
       palette.push_back({chroma(col[0], col[1], col[2]), cls});
-      sim::scene_object on;
-      on.cls = cls;
+      // The lit colour only for classes film::sim can switch on: the lit variant of a class that
+      // never lights up only steals pixels of the classes near it (a lit Apple is nearly a Spatula).
+      sim::scene_object on = sim::make_object(cls, sim::aabb{});
+      if (!on.toggleable) continue;
       on.is_on = true;
       const auto lit = sim::state_color(on);
       palette.push_back({chroma(lit[0], lit[1], lit[2]), cls});
@@ -119,7 +127,7 @@ class colour_segmenter {
       const auto col = sim::detail::structure_color(k);
       palette.push_back({chroma(col[0], col[1], col[2]), no_class});
     }
-    std::vector<class_id> lut(std::size_t{1} << (3 * bits), no_class);
+    std::vector<table_entry> lut(std::size_t{1} << (3 * bits), static_cast<table_entry>(no_class));
     const double step = 256.0 / static_cast<double>(1u << bits);
     for (std::size_t k = 0; k < lut.size(); ++k) {
       const double r = (static_cast<double>(k >> (2 * bits)) + 0.5) * step;
@@ -135,21 +143,21 @@ class colour_segmenter {
           cls = e.cls;
         }
       }
-      lut[k] = best <= opt.max_distance * 3.0 ? cls : no_class;
+      lut[k] = static_cast<table_entry>(best <= opt.max_distance * 3.0 ? cls : no_class);
     }
     return lut;
   }
-  [[nodiscard]] static std::shared_ptr<const std::vector<class_id>> table(const colour_segmenter_options& opt) {
+  [[nodiscard]] static std::shared_ptr<const std::vector<table_entry>> table(const colour_segmenter_options& opt) {
     // The table for the default options is built once per process (thread-safe static); other
     // options build their own.
-    static const auto shared = std::make_shared<const std::vector<class_id>>(build(colour_segmenter_options{}));
+    static const auto shared = std::make_shared<const std::vector<table_entry>>(build(colour_segmenter_options{}));
     const colour_segmenter_options d;
     if (opt.max_distance == d.max_distance) return shared;
-    return std::make_shared<const std::vector<class_id>>(build(opt));
+    return std::make_shared<const std::vector<table_entry>>(build(opt));
   }
 
   colour_segmenter_options opt_;
-  std::shared_ptr<const std::vector<class_id>> lut_;
+  std::shared_ptr<const std::vector<table_entry>> lut_;
   std::vector<class_id> labels_;
   std::vector<std::int32_t> inst_;
   std::vector<std::size_t> stack_;
