@@ -7,8 +7,9 @@
 /// film::sim draws every pixel as `class_color(c) · light` (light in (0, 1] from the face orientation
 /// and distance), brightened while an object is on. The ratio of a pixel's channels to its largest
 /// channel is therefore (up to rounding) independent of the light: the segmenter compares that
-/// chromaticity with the palette's (including the "on" variants and the structures' colours, which
-/// mean "no object") and keeps the nearest class when it is close enough. Instances are the
+/// chromaticity with the palette's (including the "on" colours of the classes film::sim can switch
+/// on, and the structures' colours, which mean "no object") and keeps the nearest class when it is
+/// close enough. Instances are the
 /// 4-connected regions of equal label. Confusions between classes of similar hue, dark pixels and
 /// anti-aliasing-free edges between touching objects of one class are its real failure modes.
 #pragma once
@@ -148,12 +149,12 @@ class colour_segmenter {
     return lut;
   }
   [[nodiscard]] static std::shared_ptr<const std::vector<table_entry>> table(const colour_segmenter_options& opt) {
-    // The table for the default options is built once per process (thread-safe static); other
-    // options build their own.
+    // The table for the default options is built once per process (thread-safe static), and only
+    // when it is used; other options build their own.
+    if (opt.max_distance != colour_segmenter_options{}.max_distance)
+      return std::make_shared<const std::vector<table_entry>>(build(opt));
     static const auto shared = std::make_shared<const std::vector<table_entry>>(build(colour_segmenter_options{}));
-    const colour_segmenter_options d;
-    if (opt.max_distance == d.max_distance) return shared;
-    return std::make_shared<const std::vector<table_entry>>(build(opt));
+    return shared;
   }
 
   colour_segmenter_options opt_;
