@@ -1,1 +1,2 @@
 film_add_benchmark(film_bench_agent SOURCES bench_agent.cpp)
+film_add_benchmark(film_bench_colour_segmenter SOURCES bench_colour_segmenter.cpp)
