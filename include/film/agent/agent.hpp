@@ -545,12 +545,13 @@ class agent {
     }
     if (restrict_first_ != was) mask_class_.reset();  // target_mask() reads restrict_first_
   }
+  // The receptacles whose contents change state, as compile-time ids.
+  static constexpr class_id sink_basin_id = *find_alfred_class("SinkBasin");
+  static constexpr class_id microwave_id = *find_alfred_class("Microwave");
+  static constexpr class_id fridge_id = *find_alfred_class("Fridge");
   /// The receptacles whose contents change state: SinkBasin (clean), Microwave (heat), Fridge (cool).
   [[nodiscard]] static bool changes_state(class_id c) noexcept {
-    static constexpr class_id sink = *find_alfred_class("SinkBasin");
-    static constexpr class_id microwave = *find_alfred_class("Microwave");
-    static constexpr class_id fridge = *find_alfred_class("Fridge");
-    return c == sink || c == microwave || c == fridge;
+    return c == sink_basin_id || c == microwave_id || c == fridge_id;
   }
   /// After a put into a state-changing receptacle (SinkBasin, Microwave, Fridge), once the frame
   /// after the put is perceived: the map cells of the pixels segmented as the put object's class
@@ -585,7 +586,7 @@ class agent {
   void record_hidden_put(const std::vector<std::uint8_t>& mask) {
     static constexpr double centre_reach_cells = 30.0, zone_cells = 15.0;  // 1.5 m, 0.75 m
     hidden_put_ = false;
-    const bool inside = put_receptacle_ == alfred_class("Fridge") || put_receptacle_ == alfred_class("Microwave");
+    const bool inside = put_receptacle_ == fridge_id || put_receptacle_ == microwave_id;
     if (!inside || mask.size() != labels_.size() ||
         std::find(put_cells_.begin(), put_cells_.end(), std::uint8_t{1}) != put_cells_.end())
       return;

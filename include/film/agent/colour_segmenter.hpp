@@ -9,9 +9,9 @@
 /// channel is therefore (up to rounding) independent of the light: the segmenter compares that
 /// chromaticity with the palette's (including the "on" colours of the classes film::sim can switch
 /// on, and the structures' colours, which mean "no object") and keeps the nearest class when it is
-/// close enough. Instances are the
-/// 4-connected regions of equal label. Confusions between classes of similar hue, dark pixels and
-/// anti-aliasing-free edges between touching objects of one class are its real failure modes.
+/// close enough. Instances are the 4-connected regions of equal label. Confusions between classes
+/// of similar hue, dark pixels and anti-aliasing-free edges between touching objects of one class
+/// are its real failure modes.
 #pragma once
 
 #include <array>

@@ -281,7 +281,8 @@ class statistical_parser {
   /// Parses a goal sentence with the annotator's step-by-step instructions (ALFRED `high_descs`,
   /// FILM's "appended" setting). The steps' evidence comes from the step model (has_step_model()),
   /// the goal model's reading of the steps and the step rules (step_rules()); the decoding is the
-  /// same joint, constrained decoding as parse(goal), so the result is always a valid tuple. Empty `steps`, or a parser without a step model, give exactly parse(goal, ws).
+  /// same joint, constrained decoding as parse(goal), so the result is always a valid tuple. Empty
+  /// `steps`, or a parser without a step model, give exactly parse(goal, ws).
   /// Never throws for unusual text (empty, unknown words, non-ASCII).
   /// @throws std::logic_error when the parser is empty.
   [[nodiscard]] parsed_instruction parse(std::string_view goal, std::span<const std::string> steps, parser_workspace& ws) const {
