@@ -713,3 +713,68 @@ TEST_CASE("automaton: insert_subtask is refused inside a decision and for a non-
   CHECK_THROWS_AS(d.a.insert_subtask(st("Fridge", action_kind::open_object)), std::logic_error);
   CHECK(d.a.subtasks().size() == 1);
 }
+
+TEST_CASE("automaton: replace_template keeps the completed subtasks and goes on with the new list", "[subtask]") {
+  // Pick up an apple, then put it on a dining table; the table is never found, the counter is.
+  driver d({st("Apple", action_kind::pickup_object), st("DiningTable", action_kind::put_object, true)});
+  const film::subtask_list counter{st("Apple", action_kind::pickup_object), st("CounterTop", action_kind::put_object, true)};
+  const film::subtask_list other_object{st("Egg", action_kind::pickup_object), st("CounterTop", action_kind::put_object, true)};
+  CHECK(d.a.template_progress() == std::size_t{0});
+  CHECK(d.a.continues_with(other_object));  // nothing done yet: any list continues
+  d.f.target_on_map = true;
+  d.f.target = visible_at(150);
+  d.f.plan = planner_advice::move_ahead;
+  d.act();
+  REQUIRE(d.act().act.kind == action_kind::pickup_object);
+  REQUIRE(d.a.target_class() == film::alfred_class("DiningTable"));
+  d.f.target_on_map = false;
+  d.f.target = absent();
+  for (int i = 0; i < 4; ++i) d.act();  // searching for the table
+  const std::size_t steps = d.a.state().steps_taken, decisions = d.a.state().decisions;
+  const double horizon = d.a.state().horizon_deg;
+  REQUIRE(d.a.between_decisions());
+  CHECK(d.a.template_progress() == std::size_t{1});
+  CHECK_FALSE(d.a.continues_with(other_object));  // the apple is held: the list must begin with its pickup
+  CHECK_FALSE(d.a.continues_with({st("Apple", action_kind::pickup_object)}));  // nothing left to do
+  REQUIRE(d.a.continues_with(counter));
+  d.a.replace_template(counter);
+  CHECK(d.a.subtasks() == counter);
+  CHECK(d.a.state().pointer == 1);
+  CHECK(d.a.target_class() == film::alfred_class("CounterTop"));
+  CHECK(d.a.state().steps_taken == steps);  // the episode's counters go on
+  CHECK(d.a.state().decisions == decisions);
+  CHECK(d.a.state().horizon_deg == horizon);
+  d.f.target_on_map = true;
+  d.f.target = visible_at(150);
+  film::automaton_step s;
+  d.f.plan = planner_advice::reached_target;
+  for (int i = 0; i < 10 && !is_interaction(s.act.kind); ++i) s = d.act();  // back to its horizon, then the put
+  CHECK(s.act.kind == action_kind::put_object);
+  CHECK(s.target == film::alfred_class("CounterTop"));
+  CHECK(d.a.status() == episode_status::completed);
+}
+
+TEST_CASE("automaton: replace_template keeps an inserted subtask already done and refuses during a detour", "[subtask]") {
+  driver d({st("Apple", action_kind::pickup_object), st("DiningTable", action_kind::put_object, true)});
+  d.a.insert_subtask(st("Fridge", action_kind::open_object));
+  CHECK_FALSE(d.a.template_progress().has_value());
+  CHECK_FALSE(d.a.continues_with({st("Apple", action_kind::pickup_object)}));
+  CHECK_THROWS_WITH(d.a.replace_template({st("Apple", action_kind::pickup_object)}), Contains("does not continue"));
+  d.f.target_on_map = true;
+  d.f.target = visible_at(150);
+  d.f.plan = planner_advice::move_ahead;
+  d.act();
+  REQUIRE(d.act().act.kind == action_kind::open_object);  // the inserted Open is done; the apple is current
+  const film::subtask_list l{st("Apple", action_kind::pickup_object), st("CounterTop", action_kind::put_object, true)};
+  REQUIRE(d.a.continues_with(l));
+  d.a.replace_template(l);
+  REQUIRE(d.a.subtasks().size() == 3);
+  CHECK(d.a.subtasks()[0] == st("Fridge", action_kind::open_object));
+  CHECK(d.a.is_inserted(0));
+  CHECK(d.a.subtasks()[2] == st("CounterTop", action_kind::put_object, true));
+  CHECK(d.a.target_class() == film::alfred_class("Apple"));
+  CHECK_THROWS_WITH(d.a.replace_template({st("Apple", action_kind::move_ahead)}), Contains("is not an interaction"));
+  (void)d.a.next(d.f);  // a decision in progress
+  CHECK_FALSE(d.a.continues_with(l));
+  CHECK_THROWS_AS(d.a.replace_template(l), std::logic_error);
+}

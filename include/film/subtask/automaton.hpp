@@ -31,6 +31,7 @@
 /// uses the current frame's mask (FILM reuses the mask computed before the interaction).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -341,6 +342,51 @@ class subtask_automaton {
     const auto at = static_cast<std::ptrdiff_t>(s_.pointer);
     subtasks_.erase(subtasks_.begin() + at);
     template_index_.erase(template_index_.begin() + at);
+    start_subtask();
+  }
+
+  /// The number of template subtasks (the list given to reset() or replace_template()) completed so
+  /// far, or nullopt while the current subtask is an inserted one (then the count is ambiguous).
+  /// @pre reset() was called.
+  [[nodiscard]] std::optional<std::size_t> template_progress() const noexcept {
+    if (subtasks_.empty() || is_inserted(s_.pointer)) return std::nullopt;
+    return template_index_[s_.pointer] + (s_.status == episode_status::completed ? 1 : 0);
+  }
+
+  /// True when replace_template(`l`) may be called now: between_decisions(), the current subtask is
+  /// from the template, and `l` begins with the template subtasks completed so far (same objects,
+  /// actions and caution flags) and has at least one more.
+  [[nodiscard]] bool continues_with(const subtask_list& l) const noexcept {
+    if (!between_decisions()) return false;
+    const std::optional<std::size_t> done = template_progress();
+    if (!done || l.size() <= *done) return false;
+    return std::equal(l.begin(), l.begin() + static_cast<std::ptrdiff_t>(*done), template_.begin());
+  }
+
+  /// Not in FILM: the rest of the episode follows the template `l` instead (an agent that changes
+  /// its reading of the instruction, agent_config::reparse_alternatives). The subtasks already
+  /// completed stay (they are a prefix of `l`, continues_with()); the current subtask becomes
+  /// `l[template_progress()]`, with the per-subtask state reset as at a subtask change, and the
+  /// counters (steps, failures, decisions) and the horizon go on.
+  /// @throws std::logic_error unless continues_with(l); std::invalid_argument when a subtask's
+  ///         action in `l` is not an interaction.
+  void replace_template(subtask_list l) {
+    constexpr const char* fn = "film::subtask_automaton::replace_template(): ";
+    for (std::size_t i = 0; i < l.size(); ++i)
+      detail::require(is_interaction(l[i].action), fn, "l[", i, "].action '", to_string(l[i].action),
+                      "' is not an interaction");
+    if (!continues_with(l))
+      detail::raise<std::logic_error>(fn, "the list does not continue the episode (a decision in progress, an inserted "
+                                      "current subtask, or a list that does not begin with the ",
+                                      template_progress().value_or(0), " completed subtasks)");
+    const std::size_t done = *template_progress();
+    subtasks_.resize(s_.pointer);  // what is behind the pointer stays (completed, inserted or not)
+    template_index_.resize(s_.pointer);
+    for (std::size_t i = done; i < l.size(); ++i) {
+      subtasks_.push_back(l[i]);
+      template_index_.push_back(i);
+    }
+    template_ = std::move(l);
     start_subtask();
   }
 
