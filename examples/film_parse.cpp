@@ -8,6 +8,9 @@
 // With --jsonl each input line is a JSON object {"goal": "...", "steps": ["...", ...]} (steps
 // optional): the goal is parsed with its step-by-step instructions (statistical_parser::parse(goal,
 // steps)); without the flag every line is a goal sentence (the goal-only parse).
+//
+// With --n-best K (K > 1) each output object also holds "alternatives": the next K - 1 most probable
+// valid parses, best first, in the same fields (statistical_parser::parse_n_best()).
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -25,15 +28,29 @@ int main(int argc, char** argv) {
   CLI::App app{"Parse ALFRED goal sentences (stdin, one per line) into task type and arguments (JSON lines)"};
   std::string model = (std::filesystem::path(__FILE__).parent_path().parent_path() / "data/language/alfred_parser.txt").string();
   bool with_goal = false, jsonl = false;
+  std::size_t n_best = 1;
   app.add_option("--model", model, "parser model file")->capture_default_str();
   app.add_flag("--echo", with_goal, "also output the input sentence as \"goal\"");
   app.add_flag("--jsonl", jsonl, "input lines are JSON objects {\"goal\": ..., \"steps\": [...]}");
+  app.add_option("--n-best", n_best, "also output the next K - 1 most probable parses as \"alternatives\"")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{100}))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     auto parser = film::statistical_parser::load(model);
     const auto name = [](film::class_id c) {
       return c == film::no_class ? std::string() : std::string(film::alfred_class_name(c));
     };
+    const auto put_fields = [&](nlohmann::ordered_json& j, const film::parsed_instruction& p) {
+      j["task_type"] = std::string(film::to_string(p.type));
+      j["object_target"] = name(p.object_target);
+      j["parent_target"] = name(p.parent_target);
+      j["mrecep_target"] = name(p.mrecep_target);
+      j["toggle_target"] = name(p.toggle_target);
+      j["object_sliced"] = p.object_sliced;
+      j["confidence"] = p.confidence;
+    };
+    film::parser_workspace ws;
     std::string line, goal;
     std::vector<std::string> steps;
     std::size_t line_no = 0;
@@ -58,16 +75,14 @@ int main(int argc, char** argv) {
           }
         }
       }
-      const auto p = parser.parse(goal, steps);
+      const auto parses = parser.parse_n_best(goal, steps, n_best, ws);
       nlohmann::ordered_json j;
       if (with_goal) j["goal"] = goal;
-      j["task_type"] = std::string(film::to_string(p.type));
-      j["object_target"] = name(p.object_target);
-      j["parent_target"] = name(p.parent_target);
-      j["mrecep_target"] = name(p.mrecep_target);
-      j["toggle_target"] = name(p.toggle_target);
-      j["object_sliced"] = p.object_sliced;
-      j["confidence"] = p.confidence;
+      put_fields(j, parses.front());
+      if (n_best > 1) {
+        j["alternatives"] = nlohmann::ordered_json::array();
+        for (std::size_t i = 1; i < parses.size(); ++i) put_fields(j["alternatives"].emplace_back(), parses[i]);
+      }
       // Invalid UTF-8 in the input is replaced, never thrown on.
       std::cout << j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
     }

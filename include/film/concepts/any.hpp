@@ -13,6 +13,7 @@
 #include <string_view>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 #include <film/concepts/check.hpp>
 #include <film/config.hpp>
@@ -86,12 +87,18 @@ class any_instruction_parser {
   /// Forwards goal and steps to a StepAwareInstructionParser; a goal-only backend ignores `steps`
   /// (film::parse_instruction()).
   parsed_instruction parse(std::string_view goal, std::span<const std::string> steps) { return self_->parse(goal, steps); }
+  /// Forwards to an NBestInstructionParser; any other backend gives its one parse (at most `k`,
+  /// so none for k = 0).
+  std::vector<parsed_instruction> parse_n_best(std::string_view goal, std::span<const std::string> steps, std::size_t k) {
+    return self_->parse_n_best(goal, steps, k);
+  }
 
  private:
   struct concept_t {
     virtual ~concept_t() = default;
     virtual parsed_instruction parse(std::string_view) = 0;
     virtual parsed_instruction parse(std::string_view, std::span<const std::string>) = 0;
+    virtual std::vector<parsed_instruction> parse_n_best(std::string_view, std::span<const std::string>, std::size_t) = 0;
   };
   template <class T>
   struct model final : concept_t {
@@ -99,6 +106,15 @@ class any_instruction_parser {
     parsed_instruction parse(std::string_view goal) override { return backend.parse(goal); }
     parsed_instruction parse(std::string_view goal, std::span<const std::string> steps) override {
       return parse_instruction(backend, goal, steps);
+    }
+    std::vector<parsed_instruction> parse_n_best(std::string_view goal, std::span<const std::string> steps,
+                                                 std::size_t k) override {
+      if constexpr (NBestInstructionParser<T>) {
+        return backend.parse_n_best(goal, steps, k);
+      } else {
+        if (k == 0) return {};
+        return {parse_instruction(backend, goal, steps)};
+      }
     }
     T backend;
   };

@@ -3,9 +3,11 @@
 #pragma once
 
 #include <concepts>
+#include <cstddef>
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <film/config.hpp>
 #include <film/core/task.hpp>
@@ -23,6 +25,11 @@ template <class T>
 concept has_parse_with_steps = requires(T& p, std::string_view goal, std::span<const std::string> steps) {
   { p.parse(goal, steps) } -> std::same_as<parsed_instruction>;
 };
+/// `p.parse_n_best(goal, steps, k)` → std::vector<film::parsed_instruction>.
+template <class T>
+concept has_parse_n_best = requires(T& p, std::string_view goal, std::span<const std::string> steps, std::size_t k) {
+  { p.parse_n_best(goal, steps, k) } -> std::same_as<std::vector<parsed_instruction>>;
+};
 }  // namespace detail
 
 /// An instruction parser: `film::parsed_instruction parse(std::string_view goal_text)`.
@@ -38,6 +45,14 @@ concept InstructionParser = detail::has_parse<T>;
 /// return what `parse(goal)` returns.
 template <class T>
 concept StepAwareInstructionParser = InstructionParser<T> && detail::has_parse_with_steps<T>;
+
+/// An InstructionParser that also ranks its alternatives: `std::vector<parsed_instruction>
+/// parse_n_best(std::string_view goal, std::span<const std::string> steps, std::size_t k)` returns
+/// at most `k` (k ≥ 1) parses, most probable first, the first one equal to what
+/// parse_instruction(p, goal, steps) returns, each with its probability as `confidence`. An agent
+/// that weighs the parse against what it sees (agent_config::reparse_alternatives) needs it.
+template <class T>
+concept NBestInstructionParser = InstructionParser<T> && detail::has_parse_n_best<T>;
 
 /// Parses an episode's instructions with `p`: goal and steps when `p` reads steps and `steps` is not
 /// empty, else the goal alone (a goal-only parser simply ignores the steps).

@@ -309,6 +309,13 @@ class statistical_parser {
     return decode_n_best(ws.scores, k, ws);
   }
 
+  /// As parse_n_best(goal, steps, k, ws) with the parser's internal workspace (needs exclusive
+  /// access); makes the parser a film::NBestInstructionParser.
+  [[nodiscard]] std::vector<parsed_instruction> parse_n_best(std::string_view goal, std::span<const std::string> steps,
+                                                             std::size_t k) {
+    return parse_n_best(goal, steps, k, ws_);
+  }
+
   /// True when the parser has a step model (parse(goal, steps) then uses the steps).
   [[nodiscard]] bool has_step_model() const noexcept { return step_model_ != nullptr; }
   /// The step model (a statistical_parser trained on the joined step instructions), or nullptr.
