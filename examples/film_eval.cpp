@@ -65,6 +65,7 @@ struct settings {
   std::string shard = "0/1";
   bool fresh = false;
   std::size_t pictures = 3;
+  long long reparse = -1, reparse_after = -1;  // agent_config::reparse_alternatives / reparse_after_decisions; -1 = the planner's
   std::string parser_model;
   bool quiet = false;
   bool trace = false;  // write <out>/traces/<k>.jsonl
@@ -109,6 +110,11 @@ struct shared_parser {  // film's statistical parser (each call uses its own wor
     film::parser_workspace ws;
     return model->parse(goal, steps, ws);
   }
+  std::vector<film::parsed_instruction> parse_n_best(std::string_view goal, std::span<const std::string> steps,
+                                                     std::size_t k) {
+    film::parser_workspace ws;
+    return model->parse_n_best(goal, steps, k, ws);
+  }
 };
 
 struct shared_film_table {  // FILM's precomputed BERT predictions
@@ -130,7 +136,8 @@ struct language_backends {
 using eval_agent = film::agent<film::any_depth_estimator, film::any_segmenter, film::any_instruction_parser,
                                film::any_search_policy<8>>;
 
-eval_agent make_agent(const settings& s, const language_backends& language, std::uint64_t seed) {
+// The agent's configuration for the command line's settings.
+film::agent_config make_config(const settings& s) {
   // FILM's configuration, with the environment's success flag (presets::film_sim() says why).
   film::agent_config cfg = film::presets::film_sim();
   if (s.search == "none") {  // FILM without its semantic search policy (presets::film_alfred_without_policy())
@@ -140,6 +147,14 @@ eval_agent make_agent(const settings& s, const language_backends& language, std:
   if (s.planner == "film+")  // not in FILM: docs/planning.md, docs/subtask.md, docs/agent.md
     film::presets::enable_film_plus(cfg, s.perception == "degraded" ? film::presets::depth_source::learned
                                                                     : film::presets::depth_source::ground_truth);
+  if (s.reparse >= 0) cfg.reparse_alternatives = static_cast<std::size_t>(s.reparse);
+  if (s.reparse_after >= 0) cfg.reparse_after_decisions = static_cast<std::size_t>(s.reparse_after);
+  if (s.perception == "degraded") film::presets::use_learned_depth(cfg);
+  return cfg;
+}
+
+eval_agent make_agent(const settings& s, const language_backends& language, std::uint64_t seed) {
+  const film::agent_config cfg = make_config(s);
   film::any_depth_estimator depth{film::ground_truth_perception{}};
   film::any_segmenter seg{film::ground_truth_perception{}};
   if (s.perception == "degraded") {
@@ -147,7 +162,6 @@ eval_agent make_agent(const settings& s, const language_backends& language, std:
     d.seed = seed;
     depth = film::any_depth_estimator{film::degraded_perception(d)};
     seg = film::any_segmenter{film::degraded_perception(d)};
-    film::presets::use_learned_depth(cfg);
   } else if (s.perception == "rgb") {
     seg = film::any_segmenter{film::colour_segmenter{}};
   }
@@ -258,6 +272,14 @@ int main(int argc, char** argv) {
                  "film = FILM's navigation rules; film+ = with film's options (presets::enable_film_plus)")
       ->check(CLI::IsMember({"film", "film+"}))
       ->capture_default_str();
+  app.add_option("--reparse", s.reparse,
+                 "with --language parser: the parser's readings the agent keeps besides its best one, to go on with "
+                 "when a target is not found (agent_config::reparse_alternatives; default film+ 10, film 0)")
+      ->check(CLI::Range(0LL, 100LL));
+  app.add_option("--reparse-after", s.reparse_after,
+                 "decisions of a subtask with its target off the map before the agent changes its reading "
+                 "(agent_config::reparse_after_decisions; default 150)")
+      ->check(CLI::Range(1LL, 1000000LL));
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -333,6 +355,8 @@ int main(int argc, char** argv) {
     nlohmann::json config{{"suite", s.suite},           {"split", s.split},   {"episodes", count},
                           {"seed", s.seed},             {"perception", s.perception},
                           {"language", s.language},     {"steps", s.steps},   {"film_predictions", s.film_predictions},   {"search", s.search}, {"planner", s.planner}, {"threads", s.threads},
+                          {"reparse_alternatives", s.language == "parser" ? make_config(s).reparse_alternatives : 0},
+                          {"reparse_after_decisions", make_config(s).reparse_after_decisions},
                           {"shard", s.shard},           {"elapsed_s", outcome.elapsed_s},
                           {"episodes_per_s", outcome.episodes_per_s()}};
     film::write_report(out_dir / "report.json", acc, config);

@@ -1,6 +1,7 @@
 #include <film/agent/agent.hpp>
 #include <film/agent/colour_segmenter.hpp>
 #include <film/agent/episode.hpp>
+#include <film/concepts/any.hpp>
 #include <film/perception/ground_truth.hpp>
 #include <film/search/policies.hpp>
 #include <film/sim/generator.hpp>
@@ -8,8 +9,11 @@
 #include <film/testing/archetypes.hpp>
 #include <film/testing/conformance.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <span>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -180,4 +184,113 @@ TEST_CASE("presets: learned depth changes the mapper's thresholds and film+'s vi
   CHECK(mapped.projection.stride == fi.projection.stride);  // FILM's 300 -> 150 subsampling kept
   CHECK(mapped.projection.stride_offset == fi.projection.stride_offset);
   CHECK(film::presets::film_alfred_learned_depth().projection.obstacle_threshold == want.obstacle_threshold);
+}
+
+namespace {
+// A parser whose readings of every sentence are given, most probable first.
+struct scripted_n_best_parser {
+  std::vector<film::parsed_instruction> readings;
+  film::parsed_instruction parse(std::string_view) { return readings.front(); }
+  std::vector<film::parsed_instruction> parse_n_best(std::string_view, std::span<const std::string>, std::size_t k) {
+    return {readings.begin(), readings.begin() + static_cast<std::ptrdiff_t>(std::min(k, readings.size()))};
+  }
+};
+static_assert(film::NBestInstructionParser<scripted_n_best_parser>);
+static_assert(film::NBestInstructionParser<film::any_instruction_parser>);
+
+using reparse_agent = film::agent<film::ground_truth_perception, film::ground_truth_perception, scripted_n_best_parser,
+                                  film::uniform_search<8>>;
+reparse_agent make_reparse_agent(std::vector<film::parsed_instruction> readings, std::size_t alternatives) {
+  film::agent_config c = film::presets::film_sim();
+  c.reparse_alternatives = alternatives;
+  c.reparse_after_decisions = 40;
+  return reparse_agent(film::ground_truth_perception{}, film::ground_truth_perception{},
+                       scripted_n_best_parser{std::move(readings)}, film::uniform_search<8>{}, c);
+}
+
+// A procedural episode with a parent receptacle that the agent with the true instruction solves,
+// and another receptacle class that could hold the object but is not in the scene.
+struct misread_parent_case {
+  std::uint64_t seed = 0;
+  film::sim::generated_episode ep;
+  film::parsed_instruction truth, misread;
+};
+misread_parent_case find_misread_parent_case() {
+  for (std::uint64_t seed = 1; seed < 200; ++seed) {
+    misread_parent_case c{seed, film::sim::generate_episode(seed), {}, {}};
+    c.truth = film::instruction_of(c.ep.start.goal);
+    if (c.truth.type != film::task_type::pick_and_place_simple) continue;
+    for (std::size_t r = 0; r < film::alfred_class_count; ++r) {
+      const auto cls = static_cast<film::class_id>(r);
+      const bool present = std::any_of(c.ep.start.objects.begin(), c.ep.start.objects.end(),
+                                       [&](const auto& o) { return o.cls == cls; });
+      film::parsed_instruction m = c.truth;
+      m.parent_target = cls;
+      if (present || cls == c.truth.parent_target || !film::try_expand(m)) continue;
+      if (!film::can_hold(cls, c.truth.object_target)) continue;
+      auto a = make_reparse_agent({c.truth}, 0);
+      film::sim_episode_options o;
+      o.ground_truth_language = false;
+      if (!film::evaluate_sim_episode(c.ep.start, a, seed, o).success) break;  // the truth must work
+      c.misread = m;
+      return c;
+    }
+  }
+  FAIL("no procedural episode with a solvable pick_and_place_simple and an absent receptacle class in seeds 1-199");
+  return {};
+}
+}  // namespace
+
+TEST_CASE("agent: with reparse_alternatives, a receptacle that is never found gives way to the next reading", "[agent]") {
+  const misread_parent_case c = find_misread_parent_case();
+  INFO("seed " << c.seed << ", misread parent " << film::alfred_class_name(c.misread.parent_target) << ", true parent "
+               << film::alfred_class_name(c.truth.parent_target));
+  film::sim_episode_options o;
+  o.ground_truth_language = false;
+  // Without alternatives the agent searches for the missing receptacle until a limit.
+  auto plain = make_reparse_agent({c.misread, c.truth}, 0);
+  const auto r0 = film::evaluate_sim_episode(c.ep.start, plain, c.seed, o);
+  CHECK_FALSE(r0.success);
+  CHECK(plain.reparses().empty());
+  CHECK(plain.alternatives().empty());
+  // With them it goes on with the true reading once the missing one has been searched for long enough.
+  auto a = make_reparse_agent({c.misread, c.truth}, 1);
+  const auto r = film::evaluate_sim_episode(c.ep.start, a, c.seed, o);
+  CAPTURE(r.details, r.steps);
+  CHECK(r.success);
+  REQUIRE(a.reparses().size() == 1);
+  const film::reparse_record& rec = a.reparses().front();
+  CHECK(rec.from == c.misread);
+  CHECK(rec.to == c.truth);
+  CHECK(rec.missing == c.misread.parent_target);
+  CHECK(rec.subtasks_done == 1);  // the pickup of the object, kept
+  CHECK(a.instruction() == c.truth);
+  CHECK(a.alternatives().empty());
+  CHECK(r.extra.at("reparses") == 1.0);
+  // The object was picked up once: the switch kept the completed pickup.
+  std::size_t pickups = 0;
+  for (const auto& e : a.log()) pickups += e.action == film::action_kind::pickup_object && e.success;
+  CHECK(pickups == 1);
+}
+
+TEST_CASE("agent: kept alternatives change nothing until the agent switches to one", "[agent]") {
+  const misread_parent_case c = find_misread_parent_case();
+  INFO("seed " << c.seed);
+  film::sim_episode_options o;
+  o.ground_truth_language = false;
+  auto plain = make_reparse_agent({c.truth, c.misread}, 0);
+  auto kept = make_reparse_agent({c.truth, c.misread}, 1);
+  const auto r0 = film::evaluate_sim_episode(c.ep.start, plain, c.seed, o);
+  const auto r1 = film::evaluate_sim_episode(c.ep.start, kept, c.seed, o);
+  CHECK(kept.alternatives().size() == 1);  // the misread reading is kept (its classes are mapped) …
+  CHECK(kept.reparses().empty());          // … and never used: the true target is found
+  CHECK(kept.map().channels() >= plain.map().channels());
+  CHECK(r1.success == r0.success);
+  CHECK(r1.steps == r0.steps);
+  REQUIRE(kept.log().size() == plain.log().size());
+  for (std::size_t i = 0; i < plain.log().size(); ++i) {
+    INFO("action " << i);
+    CHECK(kept.log()[i].action == plain.log()[i].action);
+    CHECK(kept.log()[i].pose == plain.log()[i].pose);
+  }
 }

@@ -94,6 +94,15 @@ struct agent_log_entry {
   std::string error;                   ///< the environment's error text when it failed
 };
 
+/// A change of the agent's reading of the instruction (agent_config::reparse_alternatives).
+struct reparse_record {
+  std::size_t decision = 0;       ///< the automaton's decision counter at the change
+  std::size_t subtasks_done = 0;  ///< subtasks of the instruction completed before it (kept)
+  class_id missing = no_class;    ///< the target that was not found
+  parsed_instruction from;        ///< the reading given up
+  parsed_instruction to;          ///< the reading the episode goes on with
+};
+
 /// FILM's agent over a depth estimator D, a segmenter S, an instruction parser P and a search policy Q.
 ///
 /// @tparam D a film::DepthEstimator, @tparam S a film::Segmenter, @tparam P a film::InstructionParser,
@@ -135,7 +144,7 @@ class agent {
                      std::optional<parsed_instruction> known = std::nullopt, std::uint64_t seed = 0,
                      std::span<const std::string> steps = {}) {
     rng_.seed(seed);
-    instruction_ = known ? *known : parse_instruction(parser_, goal_text, steps);
+    read_instruction(goal_text, known, steps);
     used_parser_ = !known.has_value();
     log_.clear();
     decisions_log_.clear();
@@ -149,7 +158,10 @@ class agent {
     put_mask_.clear();
     // Per-episode category set (FILM_SPEC §1.9) and class aliases (DeskLamp → FloorLamp, …).
     std::vector<class_id> cats = valid_instruction_ ? instruction_categories(instruction_) : std::vector<class_id>{};
-    map_.set_categories(film_episode_categories(cats));
+    std::vector<class_id> map_cats = film_episode_categories(cats);
+    policy_channels_ = fixed_channel_count + map_cats.size();  // the policy never sees the alternatives'
+    keep_alternatives(map_cats);
+    map_.set_categories(std::move(map_cats));
     alias_.assign(vocabulary_size, no_class);
     for (std::size_t i = 0; i < vocabulary_size; ++i) alias_[i] = static_cast<class_id>(i);
     if (valid_instruction_)
@@ -202,6 +214,7 @@ class agent {
   [[nodiscard]] action act() {
     if (done()) return action::stop();
     if (opens_to_search()) search_inside_receptacles();
+    if (!alternatives_.empty()) reparse_if_target_missing();
     if (hidden_put_) advance_hidden_goal();
     update_first_receptacle_restriction();
     decision_facts facts = facts_for(automaton_.target_class());
@@ -297,7 +310,7 @@ class agent {
         close_due_ = true;
     }
     if (rep.goal_changed) new_target();
-    if (opens_to_search() && rep.decision_complete && !rep.goal_changed) {
+    if ((opens_to_search() || !alternatives_.empty()) && rep.decision_complete && !rep.goal_changed) {
       // The map is as act() saw it, unless a look-around deletion just changed it.
       const bool on_map = rep.delete_nearest_goal_region ? region_on_map(automaton_.target_class()) : target_on_map_;
       if (!on_map) ++unseen_decisions_;
@@ -333,6 +346,11 @@ class agent {
   [[nodiscard]] const parsed_instruction& instruction() const noexcept { return instruction_; }
   /// True when the instruction came from the parser (not ground truth).
   [[nodiscard]] bool used_parser() const noexcept { return used_parser_; }
+  /// The parser's other readings the agent still keeps (agent_config::reparse_alternatives), most
+  /// probable first.
+  [[nodiscard]] const std::vector<parsed_instruction>& alternatives() const noexcept { return alternatives_; }
+  /// The changes of reading made in this episode (agent_config::reparse_alternatives), in order.
+  [[nodiscard]] const std::vector<reparse_record>& reparses() const noexcept { return reparses_; }
   /// True when the instruction expanded into subtasks (FILM_SPEC §4.3).
   [[nodiscard]] bool valid_instruction() const noexcept { return valid_instruction_; }
   /// The agent's odometry pose (map frame).
@@ -364,6 +382,73 @@ class agent {
 
  private:
   static constexpr std::size_t vocabulary_size = alfred_class_count;
+
+  // -- the instruction ----------------------------------------------------------------------
+  /// instruction_ (and, with agent_config::reparse_alternatives and a parser that ranks its
+  /// readings, the candidates for alternatives_, filtered by keep_alternatives()).
+  void read_instruction(std::string_view goal, const std::optional<parsed_instruction>& known,
+                        std::span<const std::string> steps) {
+    alternatives_.clear();
+    alternative_lists_.clear();
+    reparses_.clear();
+    if (known) {
+      instruction_ = *known;
+      return;
+    }
+    if constexpr (NBestInstructionParser<P>) {
+      if (cfg_.reparse_alternatives > 0) {
+        std::vector<parsed_instruction> ranked = parser_.parse_n_best(goal, steps, cfg_.reparse_alternatives + 1);
+        if (!ranked.empty()) {
+          instruction_ = ranked.front();
+          alternatives_.assign(std::make_move_iterator(ranked.begin() + 1), std::make_move_iterator(ranked.end()));
+          return;
+        }
+      }
+    }
+    instruction_ = parse_instruction(parser_, goal, steps);
+  }
+  /// Keeps the alternatives that expand into subtasks and share the instruction's class aliases
+  /// (the map's labels were aliased by them), with their subtask lists; adds their categories to
+  /// `map_cats` (after the instruction's).
+  void keep_alternatives(std::vector<class_id>& map_cats) {
+    if (!valid_instruction_) alternatives_.clear();
+    const std::vector<class_alias> aliases = film_aliases(instruction_);
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < alternatives_.size(); ++k) {
+      std::optional<subtask_list> l = try_expand(alternatives_[k]);
+      if (!l || film_aliases(alternatives_[k]) != aliases) continue;
+      for (const class_id c : instruction_categories(alternatives_[k]))
+        if (c >= 0 && std::find(map_cats.begin(), map_cats.end(), c) == map_cats.end()) map_cats.push_back(c);
+      alternatives_[kept++] = alternatives_[k];
+      alternative_lists_.push_back(std::move(*l));
+    }
+    alternatives_.resize(kept);
+  }
+  /// agent_config::reparse_alternatives, between decisions: when the current target has been off the
+  /// map long enough, the first kept reading that continues the episode with another target that is
+  /// on the map becomes the instruction.
+  void reparse_if_target_missing() {
+    if (unseen_decisions_ < cfg_.reparse_after_decisions || !automaton_.between_decisions()) return;
+    const class_id missing = automaton_.target_class();
+    const std::optional<std::size_t> done = automaton_.template_progress();
+    if (!done || region_on_map(missing)) return;
+    for (std::size_t k = 0; k < alternatives_.size(); ++k) {
+      const subtask_list& l = alternative_lists_[k];
+      if (!automaton_.continues_with(l)) continue;
+      const class_id next = l[*done].object;
+      if (next == missing || !region_on_map(next)) continue;
+      reparses_.push_back({automaton_.state().decisions, *done, missing, instruction_, alternatives_[k]});
+      instruction_ = alternatives_[k];
+      automaton_.replace_template(std::move(alternative_lists_[k]));
+      const auto at = static_cast<std::ptrdiff_t>(k);
+      alternatives_.erase(alternatives_.begin() + at);
+      alternative_lists_.erase(alternative_lists_.begin() + at);
+      policy_channels_ = map_.channels();  // the instruction's classes may lie among the added ones
+      mask_class_.reset();                 // target_mask() reads instruction_
+      new_target();
+      return;
+    }
+  }
 
   // -- perception and mapping --------------------------------------------------------------
   void perceive(const observation& obs) {
@@ -943,8 +1028,9 @@ class agent {
     const bool use_policy = cfg_.use_search_policy && small && automaton_.state().steps_taken >= cfg_.policy_min_steps;
     auto grid = make_view(dist_.data(), grid_size, grid_size);
     if (use_policy) {
-      policy_.predict_goal(map_.make_search_input(target, automaton_.state().decisions, automaton_.state().steps_taken),
-                           grid);
+      policy_.predict_goal(
+          map_.make_search_input(target, automaton_.state().decisions, automaton_.state().steps_taken, policy_channels_),
+          grid);
     } else {
       std::fill(dist_.begin(), dist_.end(), 1.0f);  // uniform over the coarse mask (the sampler restricts)
     }
@@ -1006,6 +1092,12 @@ class agent {
 
   parsed_instruction instruction_;
   bool used_parser_ = false;
+  // agent_config::reparse_alternatives: the kept readings and their subtasks, the changes made, and
+  // how many map channels the search policy sees.
+  std::vector<parsed_instruction> alternatives_;
+  std::vector<subtask_list> alternative_lists_;
+  std::vector<reparse_record> reparses_;
+  std::size_t policy_channels_ = static_cast<std::size_t>(-1);
   bool valid_instruction_ = false;
   pose2 pose_;
   cell start_cell_{0, 0};

@@ -167,6 +167,12 @@ episode_result evaluate_sim_episode(const sim::scene& start, Agent& a, std::uint
   if (const auto f = a.first_goal_found_decision()) r.extra["first_goal_found_decision"] = static_cast<double>(*f);
   r.extra["first_goal_found"] = first_goal_found(log) ? 1.0 : 0.0;  // the paper's "% 1st Goal Found" (Tables 5-6)
   r.extra["decisions"] = static_cast<double>(a.automaton().state().decisions);
+  if constexpr (requires { a.reparses(); }) {  // agent_config::reparse_alternatives: only when it changed the reading
+    if (!a.reparses().empty()) {
+      r.extra["reparses"] = static_cast<double>(a.reparses().size());
+      r.extra["first_reparse_decision"] = static_cast<double>(a.reparses().front().decision);
+    }
+  }
   return r;
 }
 

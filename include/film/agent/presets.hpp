@@ -130,6 +130,22 @@ struct agent_config {
   /// failed-pickup rule opens them: searching every cabinet for an unseen target would cost more
   /// than it finds. film+: {Cabinet, Drawer}.
   std::vector<class_id> failed_pickup_receptacles{};
+  /// Not in FILM (0 = FILM: the episode runs on the parser's one reading of the instruction). With
+  /// a parser that ranks its readings (film::NBestInstructionParser) and no ground-truth
+  /// instruction, the agent keeps the parser's next `reparse_alternatives` readings that expand
+  /// into subtasks and have FILM's class aliases of the first one, and maps their classes too (the
+  /// search policy does not see those channels, so until a switch the episode runs as without the
+  /// option). When the current subtask's target has not been on the map for
+  /// `reparse_after_decisions` decisions of that subtask, the agent goes on with the first kept
+  /// reading, most probable first, whose subtasks begin with those completed so far and whose next
+  /// target is another class that is on the map (subtask_automaton::replace_template()); it becomes
+  /// the episode's instruction. Without it a class misread from the sentence that the scene does not
+  /// have (a "table" read as a dining table in a kitchen with counters only, "towel" read as a hand
+  /// towel where there is a cloth) is searched for until the step limit. film+ uses 10.
+  std::size_t reparse_alternatives = 0;
+  /// reparse_alternatives: decisions of a subtask, with its target not on the map, before the agent
+  /// changes its reading of the instruction. film+ uses 150 (docs/agent.md).
+  std::size_t reparse_after_decisions = 150;
 };
 
 namespace presets {
@@ -204,8 +220,8 @@ inline constexpr double film_plus_learned_depth_visibility_m = 1.4;
 /// `visibility_capsule_distance`, `exclude_placed_from_view` with `put_cells_from_frame_change`,
 /// `repick_from_state_receptacle`, `walk_around_hidden_put`, `readmit_deleted_after_m` = 1,
 /// `place_second_with_first`, `target_sighting`, `search_inside_receptacles` = {Fridge, Microwave}
-/// with `search_inside_after_failed_pickups` = 2 and `failed_pickup_receptacles` = {Cabinet, Drawer}
-/// (docs/agent.md), and the planner's
+/// with `search_inside_after_failed_pickups` = 2 and `failed_pickup_receptacles` = {Cabinet, Drawer},
+/// `reparse_alternatives` = 10 after `reparse_after_decisions` = 150 (docs/agent.md), and the planner's
 /// `relaxed_obstacle_dilation` = 2, `fallback_from_first_decision`, `stop_when_blocked_near_goal`,
 /// `square_goal_fallback` = 18 and `avoid_blocked_moves` (docs/planning.md).
 inline void enable_film_plus(agent_config& c, depth_source depth = depth_source::ground_truth) {
@@ -229,6 +245,8 @@ inline void enable_film_plus(agent_config& c, depth_source depth = depth_source:
   c.search_inside_receptacles = {alfred_class("Fridge"), alfred_class("Microwave")};
   c.search_inside_after_failed_pickups = 2;
   c.failed_pickup_receptacles = {alfred_class("Cabinet"), alfred_class("Drawer")};
+  c.reparse_alternatives = 10;
+  c.reparse_after_decisions = 150;
 }
 
 }  // namespace presets

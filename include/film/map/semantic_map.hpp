@@ -175,12 +175,15 @@ class semantic_map {
   [[nodiscard]] strided_view<float, 3> mutable_view() noexcept { return make_view(data_.data(), channels(), rows(), cols()); }
 
   /// What a SearchPolicy sees (FILM_SPEC §3): this map, its channel classes and the target.
-  [[nodiscard]] search_input make_search_input(class_id target, std::size_t decision = 0,
-                                               std::size_t env_steps = 0) const noexcept {
+  /// @param max_channels only the first min(max_channels, channels()) channels are shown (an agent
+  ///        that maps classes the policy should not read, e.g. agent_config::reparse_alternatives).
+  [[nodiscard]] search_input make_search_input(class_id target, std::size_t decision = 0, std::size_t env_steps = 0,
+                                               std::size_t max_channels = static_cast<std::size_t>(-1)) const noexcept {
+    const std::size_t shown = max_channels < channels() ? max_channels : channels();
     search_input in;
-    in.map = map_view();
+    in.map = make_view(static_cast<const float*>(data_.data()), shown, rows(), cols());
     in.channel_classes = channel_classes_.data();
-    in.channel_count = channels();
+    in.channel_count = shown;
     in.target = target;
     in.decision = decision;
     in.env_steps = env_steps;
