@@ -294,3 +294,34 @@ TEST_CASE("agent: kept alternatives change nothing until the agent switches to o
     CHECK(kept.log()[i].pose == plain.log()[i].pose);
   }
 }
+
+TEST_CASE("agent: film+ runs pick_two into a state-changing receptacle (the put cells on the frame after the put)",
+          "[agent]") {
+  // After the first put into a SinkBasin, Fridge or Microwave, the frame that follows is perceived
+  // (and the second object's mask computed) before the cells where the object appeared are known;
+  // until 2026-12-24 repick_from_state_receptacle read the cells of no put there (an empty plane)
+  // and crashed (train's pick_two_obj_and_place-Cloth-None-SinkBasin-405).
+  film::sim::generator_options g;
+  g.task = film::task_type::pick_two_obj_and_place;
+  g.room = film::sim::room_type::kitchen;
+  std::size_t ran = 0;
+  for (std::uint64_t seed = 1; seed < 400 && ran < 2; ++seed) {
+    const auto ep = film::sim::generate_episode(seed, g);
+    const auto parent = ep.start.goal.parent_target;
+    if (parent != film::alfred_class("SinkBasin") && parent != film::alfred_class("Fridge") &&
+        parent != film::alfred_class("Microwave"))
+      continue;
+    INFO("seed " << seed << ", parent " << film::alfred_class_name(parent));
+    film::agent_config c = film::presets::film_sim();
+    film::presets::enable_film_plus(c);
+    gt_agent a(film::ground_truth_perception{}, film::ground_truth_perception{},
+               film::testing::instruction_parser_archetype{}, film::uniform_search<8>{}, c);
+    const auto r = film::evaluate_sim_episode(ep.start, a, seed);
+    CAPTURE(r.details, r.steps);
+    std::size_t puts = 0;
+    for (const auto& e : a.log()) puts += e.action == film::action_kind::put_object && e.success;
+    CHECK(puts >= 1);  // the put happened, and the frames after it were perceived
+    ++ran;
+  }
+  CHECK(ran == 2);
+}

@@ -173,6 +173,7 @@ class agent {
         label_lut_[i] = label_lut_[static_cast<std::size_t>(alias_[i])];
     deleted_.assign(map_.plane_size(), 0);
     placed_.assign(map_.plane_size(), 0);
+    put_cells_.assign(map_.plane_size(), 0);
     sighted_.assign(map_.plane_size(), 0);
     sighted_class_ = no_class;
     deleted_at_.reset();
@@ -288,6 +289,8 @@ class agent {
       mark_put = (cfg_.repick_from_state_receptacle && changes_state(put_receptacle_)) ||
                  (cfg_.exclude_placed_from_view && mark_placed);
       if (mark_put) {
+        // No cells until mark_put_object() below (perceive() reads them): the last put's are stale.
+        put_cells_.assign(map_.plane_size(), 0);
         prev_labels_ = labels_;  // the frame the put was chosen on
         if (cfg_.put_cells_from_frame_change) put_before_rgb_ = prev_rgb_;
       }
@@ -1113,7 +1116,7 @@ class agent {
   std::vector<class_id> alias_;
   std::vector<std::int32_t> label_lut_;
   std::vector<std::uint8_t> deleted_, placed_, goal_, bin_, dil_;
-  std::vector<std::uint8_t> put_cells_;  // mark_put_object()
+  std::vector<std::uint8_t> put_cells_;  // mark_put_object(); always one map plane
   std::vector<std::uint8_t> put_before_rgb_;  // the frame a put was chosen on (put_cells_from_frame_change)
   std::vector<std::uint8_t> sighted_;  // project_target_in_view(): cells where the target was seen
   std::optional<pose2> deleted_at_;    // where the last deletion was made (readmit_deleted_after_m)
