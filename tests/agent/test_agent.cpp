@@ -325,3 +325,36 @@ TEST_CASE("agent: film+ runs pick_two into a state-changing receptacle (the put 
   }
   CHECK(ran == 2);
 }
+
+TEST_CASE("agent: a right reading given up for a wrong one is judged by its missing target, not as a language error",
+          "[agent]") {
+  // reparse_after_decisions = 1: the agent gives up the (right) first reading as soon as its object
+  // is off the map while another reading's object is on it.
+  film::sim_episode_options o;
+  o.ground_truth_language = false;
+  for (std::uint64_t seed = 1; seed < 200; ++seed) {
+    const auto ep = film::sim::generate_episode(seed);
+    const film::parsed_instruction truth = film::instruction_of(ep.start.goal);
+    if (truth.type != film::task_type::pick_and_place_simple) continue;
+    for (const auto& obj : ep.start.objects) {
+      film::parsed_instruction other = truth;
+      other.object_target = obj.cls;
+      if (obj.cls < 0 || obj.cls == truth.object_target || !film::try_expand(other)) continue;
+      film::agent_config c = film::presets::film_sim();
+      c.reparse_alternatives = 1;
+      c.reparse_after_decisions = 1;
+      reparse_agent a(film::ground_truth_perception{}, film::ground_truth_perception{},
+                      scripted_n_best_parser{{truth, other}}, film::uniform_search<8>{}, c);
+      const auto r = film::evaluate_sim_episode(ep.start, a, seed, o);
+      if (a.reparses().empty() || r.success) continue;
+      INFO("seed " << seed << ", other reading's object " << film::alfred_class_name(other.object_target));
+      CAPTURE(r.details);
+      CHECK(a.instruction() == other);
+      CHECK(r.mode != film::error_mode::language_processing_error);
+      CHECK((r.mode == film::error_mode::goal_object_not_found || r.mode == film::error_mode::object_in_closed_receptacle));
+      CHECK_THAT(r.details, Catch::Matchers::Contains("the right reading's target"));
+      return;
+    }
+  }
+  FAIL("no procedural episode in seeds 1-199 where the agent gave up the right reading and failed");
+}
