@@ -278,7 +278,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0LL, 100LL));
   app.add_option("--reparse-after", s.reparse_after,
                  "decisions of a subtask with its target off the map before the agent changes its reading "
-                 "(agent_config::reparse_after_decisions; default 150)")
+                 "(agent_config::reparse_after_decisions; default 400)")
       ->check(CLI::Range(1LL, 1000000LL));
   CLI11_PARSE(app, argc, argv);
 

@@ -144,8 +144,9 @@ struct agent_config {
   /// towel where there is a cloth) is searched for until the step limit. film+ uses 10.
   std::size_t reparse_alternatives = 0;
   /// reparse_alternatives: decisions of a subtask, with its target not on the map, before the agent
-  /// changes its reading of the instruction. film+ uses 150 (docs/agent.md).
-  std::size_t reparse_after_decisions = 150;
+  /// changes its reading of the instruction. film+ uses 400, chosen on ALFRED's train episodes
+  /// (docs/agent.md: shorter waits also gave up right readings whose target was found later).
+  std::size_t reparse_after_decisions = 400;
 };
 
 namespace presets {
@@ -221,7 +222,7 @@ inline constexpr double film_plus_learned_depth_visibility_m = 1.4;
 /// `repick_from_state_receptacle`, `walk_around_hidden_put`, `readmit_deleted_after_m` = 1,
 /// `place_second_with_first`, `target_sighting`, `search_inside_receptacles` = {Fridge, Microwave}
 /// with `search_inside_after_failed_pickups` = 2 and `failed_pickup_receptacles` = {Cabinet, Drawer},
-/// `reparse_alternatives` = 10 after `reparse_after_decisions` = 150 (docs/agent.md), and the planner's
+/// `reparse_alternatives` = 10 after `reparse_after_decisions` = 400 (docs/agent.md), and the planner's
 /// `relaxed_obstacle_dilation` = 2, `fallback_from_first_decision`, `stop_when_blocked_near_goal`,
 /// `square_goal_fallback` = 18 and `avoid_blocked_moves` (docs/planning.md).
 inline void enable_film_plus(agent_config& c, depth_source depth = depth_source::ground_truth) {
@@ -246,7 +247,7 @@ inline void enable_film_plus(agent_config& c, depth_source depth = depth_source:
   c.search_inside_after_failed_pickups = 2;
   c.failed_pickup_receptacles = {alfred_class("Cabinet"), alfred_class("Drawer")};
   c.reparse_alternatives = 10;
-  c.reparse_after_decisions = 150;
+  c.reparse_after_decisions = 400;
 }
 
 }  // namespace presets
