@@ -3,6 +3,7 @@
 #include <film/agent/agent.hpp>
 #include <film/agent/episode.hpp>
 #include <film/eval/runner.hpp>
+#include <film/language/parser.hpp>
 #include <film/perception/degraded.hpp>
 #include <film/perception/ground_truth.hpp>
 #include <film/search/policies.hpp>
@@ -14,13 +15,16 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <type_traits>
 #include <utility>
 #include <vector>
 
+#include "language/model_path.hpp"
 #include "support/data.hpp"
 #include "support/film_catch.hpp"
 
@@ -523,4 +527,72 @@ TEST_CASE("agent episodes: with learned depth, film+ interacts from within ALFRE
   INFO("successful episodes of 6: at " << film::presets::film_plus_learned_depth_visibility_m << " m " << with.count
        << with.tasks << "; at 1.5 m " << without.count << without.tasks);
   CHECK(with.count > without.count);
+}
+
+namespace {
+// film's shipped parser, loaded once and shared by the episodes (each call with its own workspace).
+struct shared_statistical_parser {
+  std::shared_ptr<const film::statistical_parser> model;
+  film::parsed_instruction parse(std::string_view goal) const {
+    film::parser_workspace ws;
+    return model->parse(goal, ws);
+  }
+  film::parsed_instruction parse(std::string_view goal, std::span<const std::string> steps) const {
+    film::parser_workspace ws;
+    return model->parse(goal, steps, ws);
+  }
+  std::vector<film::parsed_instruction> parse_n_best(std::string_view goal, std::span<const std::string> steps,
+                                                     std::size_t k) const {
+    film::parser_workspace ws;
+    return model->parse_n_best(goal, steps, k, ws);
+  }
+};
+}  // namespace
+
+TEST_CASE("agent episodes: with film's parser, a misread class the scene lacks gives way to the next reading "
+          "(reparse_alternatives)",
+          "[agent][e2e][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  // valid_seen trajectories (first annotation) whose parse names a class the scene lacks: a soap
+  // bottle "in the drawer" where the bathroom has cabinets; a "spoon" that is the kitchen's ladle.
+  // Without the option both ran to a limit searching for it in film_eval's run (sixteenth session).
+  // They are run with that run's agent seeds (film_eval --seed 1: episodes 188 and 406), as the
+  // wait of 400 decisions leaves little slack: with other seeds the soap bottle episode reaches the
+  // failure limit (bumps while searching) before it.
+  const std::vector<std::string> trials{
+      "pick_and_place_simple-SoapBottle-None-Cabinet-414/trial_T20190908_110131_524518",
+      "pick_clean_then_place_in_recep-Ladle-None-DiningTable-27/trial_T20190911_131350_027076"};
+  const std::vector<std::uint64_t> seeds{film::derive_seed(1, 188), film::derive_seed(1, 406)};
+  const auto trajs = valid_seen_trajectories(*alfred, trials);
+  const shared_statistical_parser parser{std::make_shared<const film::statistical_parser>(
+      film::statistical_parser::load(film::testing::default_parser_model()))};
+  film::sim_episode_options o;
+  o.ground_truth_language = false;
+  o.step_instructions = true;
+  std::string notes;
+  std::size_t with = 0, without = 0, changed_to_truth = 0;
+  for (std::size_t k = 0; k < trajs.size(); ++k) {
+    const auto ep = film::sim::import_alfred(trajs[k], *alfred / "layouts");
+    const auto seed = seeds[k];
+    INFO("seed " << seed);
+    for (const bool on : {true, false}) {
+      auto cfg = film::presets::film_sim();
+      film::presets::enable_film_plus(cfg);
+      if (!on) cfg.reparse_alternatives = 0;
+      film::agent<film::ground_truth_perception, film::ground_truth_perception, shared_statistical_parser,
+                  film::receptacle_prior_search<8>>
+          a(film::ground_truth_perception{}, film::ground_truth_perception{}, parser, film::receptacle_prior_search<8>{}, cfg);
+      const auto r = film::evaluate_sim_episode(ep.start, a, seed, o);
+      notes += " [" + ep.task + (on ? " with: " : " without: ") + std::to_string(r.steps) + " steps, " + r.details + "]";
+      (on ? with : without) += r.success ? 1 : 0;
+      if (on && !a.reparses().empty() && film::same_task_for_film(a.instruction(), film::instruction_of(ep.start.goal)))
+        ++changed_to_truth;
+      if (!on) CHECK(r.mode == film::error_mode::language_processing_error);
+    }
+  }
+  INFO(notes);
+  CHECK(changed_to_truth == 2);
+  CHECK(with == 2);
+  CHECK(without == 0);
 }
