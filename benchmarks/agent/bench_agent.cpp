@@ -15,7 +15,9 @@
 //   search     — the search policy on the agent's map every 25th decision (per call).
 // Medians (and means, p90, max) over the timed decisions are reported as counters, in ms of thread
 // CPU time (the machine is shared; the wall-clock median is decision_ms_wall). Arg 0 = warm-up
-// actions per episode, arg 1 = the agent's planner fast paths on (1) / off (0).
+// actions per episode, arg 1 = the agent's planner fast paths on (1) / off (0), arg 2 = FILM's
+// rules (0) / film+ (1: presets::enable_film_plus(), the configuration of film_eval --planner film+;
+// with ground-truth language, so reparse_alternatives has no readings to keep).
 #include <film/agent/agent.hpp>
 #include <film/agent/episode.hpp>
 #include <film/perception/ground_truth.hpp>
@@ -65,6 +67,7 @@ void bm_agent_decision(benchmark::State& state) {
   const auto warmup = static_cast<std::size_t>(state.range(0));
   film::agent_config cfg = film::presets::film_sim();
   // Arg 1: the planner's exact fast paths (distance-field reuse, skipped unreachable solves) on / off.
+  if (state.range(2) != 0) film::presets::enable_film_plus(cfg);
   cfg.planning.reuse_distance_field = cfg.planning.skip_unreachable_solves = state.range(1) != 0;
   std::uint64_t seed = 0;
   auto ep = film::sim::generate_episode(1);
@@ -216,6 +219,11 @@ void bm_agent_decision(benchmark::State& state) {
   state.counters["planning_noreuse_mean_ms"] = mean(slow_c);
   state.counters["projection_mean_ms"] = mean(proj_c);
 }
-BENCHMARK(bm_agent_decision)->Args({30, 1})->Args({30, 0})->Unit(benchmark::kMillisecond)->Iterations(400);
+BENCHMARK(bm_agent_decision)
+    ->Args({30, 1, 0})
+    ->Args({30, 0, 0})
+    ->Args({30, 1, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(400);
 
 }  // namespace
