@@ -3,12 +3,15 @@
 //
 //   film_eval_parser --alfred ../shared/data/alfred --split valid_seen [--model data/language/alfred_parser.txt]
 //                    [--film-predictions ../shared/data/film/film_instruction2params/instruction2_params_val_seen_916_noappended.json]
-//                    [--steps]
+//                    [--steps] [--n-best K]
 //
 // The split's goals are read from <alfred>/json_2.1.0/<split>/**/traj_data.json. With --film-predictions, FILM's
 // precomputed BERT predictions for the same sentences are scored side by side. With --steps the parser
 // also reads each annotation's step-by-step instructions (high_descs; parse(goal, steps), FILM's
-// "appended" setting) and the goal-only figures are printed too.
+// "appended" setting) and the goal-only figures are printed too. With --n-best K, how often the gold
+// tuple is among the parser's first 1, 2, 3, 5, 10, … (up to K) readings (film::evaluate_n_best()).
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <exception>
@@ -78,6 +81,9 @@ int main(int argc, char** argv) {
   bool no_slice_rule = false, no_appliance_rule = false;
   app.add_flag("--no-step-slice-rule", no_slice_rule, "with --steps: without the slicing rule (film::step_rules::slicing)");
   app.add_flag("--no-step-appliance-rule", no_appliance_rule, "with --steps: without the appliance rule (film::step_rules::appliances)");
+  std::size_t n_best = 0;
+  app.add_option("--n-best", n_best, "also report how often the gold tuple is among the first K readings")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{100}));
   CLI11_PARSE(app, argc, argv);
   try {
     const auto goals = film::read_alfred_goals(std::filesystem::path(alfred) / "json_2.1.0" / split);
@@ -95,6 +101,15 @@ int main(int argc, char** argv) {
     std::printf("  time per sentence  %.1f us (including normalisation)\n",
                 1e6 * std::chrono::duration<double>(t2 - t1).count() / static_cast<double>(goals.size()));
     if (with_steps) print_report(("film statistical parser on " + split + " (goal only)").c_str(), film::evaluate_parser(parser, goals));
+    if (n_best > 0) {
+      const film::n_best_evaluation nb = film::evaluate_n_best(parser, goals, n_best, with_steps);
+      std::printf("gold tuple (all five fields) among the first n readings%s:\n", with_steps ? " (goal + steps)" : "");
+      constexpr std::array<std::size_t, 8> shown{1, 2, 3, 5, 10, 20, 50, 100};
+      for (const std::size_t n : shown)
+        if (n <= n_best) std::printf("  n = %-3zu %6.2f%%\n", n, 100 * nb.recall(n));
+      if (std::find(shown.begin(), shown.end(), n_best) == shown.end())
+        std::printf("  n = %-3zu %6.2f%%\n", n_best, 100 * nb.recall(n_best));
+    }
     if (!errors_path.empty()) {
       std::ofstream out(errors_path);
       film::parser_workspace ws;

@@ -794,3 +794,64 @@ TEST_CASE("parser: accuracy with the step instructions on ALFRED valid_seen", "[
   // 84.27). Thresholds about 2 points under.
   check_accuracy("valid_seen goal + steps", ev, {0.96, 0.91, 0.915, 0.95, 0.975, 0.83});
 }
+
+namespace {
+// Readings given per goal text (most probable first), for evaluate_n_best().
+struct scripted_ranker {
+  std::vector<std::pair<std::string, std::vector<film::parsed_instruction>>> table;
+  std::size_t with_steps_calls = 0;
+  const std::vector<film::parsed_instruction>& readings(std::string_view text) const {
+    for (const auto& [t, r] : table)
+      if (t == text) return r;
+    FAIL("no readings for '" << text << "'");
+    return table.front().second;
+  }
+  film::parsed_instruction parse(std::string_view text) { return readings(text).front(); }
+  std::vector<film::parsed_instruction> parse_n_best(std::string_view text, std::span<const std::string> steps,
+                                                     std::size_t k) {
+    with_steps_calls += steps.empty() ? 0 : 1;
+    const auto& r = readings(text);
+    return {r.begin(), r.begin() + static_cast<std::ptrdiff_t>(std::min(k, r.size()))};
+  }
+};
+film::parsed_instruction simple(const char* object, const char* parent) {
+  film::parsed_instruction p;
+  p.type = film::task_type::pick_and_place_simple;
+  p.object_target = film::alfred_class(object);
+  p.parent_target = film::alfred_class(parent);
+  return p;
+}
+}  // namespace
+
+TEST_CASE("parser evaluation: evaluate_n_best counts where the gold tuple is among the readings", "[language][parser]") {
+  const auto apple = simple("Apple", "CounterTop"), egg = simple("Egg", "CounterTop"), mug = simple("Mug", "Shelf");
+  film::parsed_instruction apple_toggle = apple;  // the toggle is not one of FILM's five fields
+  apple_toggle.toggle_target = film::alfred_class("DeskLamp");
+  scripted_ranker r{{{"a", {apple_toggle, egg}}, {"b", {egg, mug, apple}}, {"c", {egg, mug}}}, 0};
+  const std::vector<film::labelled_goal> goals{{"a", apple, "t", {}}, {"b", apple, "t", {"step"}}, {"c", apple, "t", {}}};
+  const film::n_best_evaluation ev = film::evaluate_n_best(r, goals, 3, false);
+  CHECK(ev.sentences == 3);
+  CHECK(ev.gold_at == std::vector<std::size_t>{1, 0, 1});  // a: first; b: third; c: not among them
+  CHECK(ev.recall(1) == Approx(1.0 / 3));
+  CHECK(ev.recall(2) == Approx(1.0 / 3));
+  CHECK(ev.recall(3) == Approx(2.0 / 3));
+  CHECK(ev.recall(7) == Approx(2.0 / 3));
+  CHECK(r.with_steps_calls == 0);
+  CHECK(film::evaluate_n_best(r, goals, 2, false).recall(2) == Approx(1.0 / 3));  // b's gold is third
+  (void)film::evaluate_n_best(r, goals, 1, true);
+  CHECK(r.with_steps_calls == 1);  // only b has steps
+  CHECK_THROWS_WITH(film::evaluate_n_best(r, goals, 0, false), Catch::Matchers::Contains("k must be > 0"));
+  // On the shipped parser the first reading is the parse: recall(1) is the all-fields accuracy.
+  auto p = shipped();
+  const std::vector<film::labelled_goal> real{{"Put a chilled apple on the counter.", [] {
+                                                 film::parsed_instruction g = simple("Apple", "CounterTop");
+                                                 g.type = film::task_type::pick_cool_then_place_in_recep;
+                                                 return g;
+                                               }(), "t", {}},
+                                              {"Put a clean spoon on the table.", simple("Spoon", "DiningTable"), "t", {}},
+                                              {"rinse the mug", simple("Mug", "CoffeeMachine"), "t", {}}};
+  const auto first = film::evaluate_parser(p, real);
+  const auto nb = film::evaluate_n_best(p, real, 5, false);
+  CHECK(nb.recall(1) == Approx(first.all_fields_accuracy()));
+  CHECK(nb.recall(5) >= nb.recall(1));
+}

@@ -7,9 +7,12 @@
 #include <array>
 #include <cstddef>
 #include <span>
+#include <string>
+#include <vector>
 
 #include <film/concepts/instruction_parser.hpp>
 #include <film/config.hpp>
+#include <film/core/errors.hpp>
 #include <film/core/task.hpp>
 #include <film/language/parser.hpp>
 #include <film/language/templates.hpp>
@@ -66,6 +69,45 @@ template <InstructionParser Parser>
 [[nodiscard]] parser_evaluation evaluate_parser(Parser& parser, std::span<const labelled_goal> goals) {
   parser_evaluation ev;
   for (const auto& g : goals) detail::tally(ev, parser.parse(g.text), g);
+  return ev;
+}
+
+/// Where the gold tuple (FILM's five fields: type, object, parent, mrecep, sliced) falls among a
+/// parser's ranked readings (see evaluate_n_best()).
+struct n_best_evaluation {
+  std::size_t sentences = 0;           ///< number of goals evaluated
+  std::vector<std::size_t> gold_at;    ///< gold_at[r]: goals whose gold is the (r + 1)-th reading, r < k
+  /// Fraction of goals whose gold is among the first `n` readings (0 when empty; n > k counts k).
+  [[nodiscard]] double recall(std::size_t n) const noexcept {
+    std::size_t hits = 0;
+    for (std::size_t r = 0; r < n && r < gold_at.size(); ++r) hits += gold_at[r];
+    return sentences ? static_cast<double>(hits) / static_cast<double>(sentences) : 0.0;
+  }
+};
+
+/// Ranks of the gold tuples among the first `k` readings of an n-best parser
+/// (`parser.parse_n_best(text, steps, k)`, with each goal's steps when `with_steps`, else none), for
+/// callers that use the alternatives (agent_config::reparse_alternatives). recall(1) equals
+/// all_fields_accuracy() of the same parse. @throws std::invalid_argument when k is 0.
+template <NBestInstructionParser Parser>
+[[nodiscard]] n_best_evaluation evaluate_n_best(Parser& parser, std::span<const labelled_goal> goals, std::size_t k,
+                                                bool with_steps) {
+  detail::require(k > 0, "film::evaluate_n_best(): k must be > 0");
+  n_best_evaluation ev;
+  ev.gold_at.assign(k, 0);
+  const std::vector<std::string> no_steps;
+  for (const auto& g : goals) {
+    ++ev.sentences;
+    const std::vector<parsed_instruction> ranked =
+        parser.parse_n_best(g.text, with_steps ? std::span<const std::string>(g.steps) : std::span<const std::string>(no_steps), k);
+    for (std::size_t r = 0; r < ranked.size() && r < k; ++r) {
+      const auto ok = compare_fields(ranked[r], g.gold);
+      if (ok[0] && ok[1] && ok[2] && ok[3] && ok[5]) {
+        ++ev.gold_at[r];
+        break;
+      }
+    }
+  }
   return ev;
 }
 
