@@ -46,5 +46,14 @@ int main() {
   bad.object_target = film::alfred_class("Sofa");
   bad.parent_target = film::alfred_class("Fridge");
   std::printf("Sofa into Fridge: %s\n", std::string(film::to_string(film::check_instruction(bad))).c_str());
+
+  // 5. The parser's other readings, most probable first, each with its probability among the valid
+  //    tuples. An agent can go on with one when the first names a class it never finds
+  //    (agent_config::reparse_alternatives, docs/agent.md).
+  const char* ambiguous = "Put a clean spoon on the table.";
+  std::printf("\"%s\", the three most probable readings:\n", ambiguous);
+  for (const film::parsed_instruction& r : parser.parse_n_best(ambiguous, {}, 3, ws))
+    std::printf("  %s, object %s, parent %s (%.3f)\n", std::string(film::to_string(r.type)).c_str(),
+                name(r.object_target).c_str(), name(r.parent_target).c_str(), r.confidence);
   return 0;
 }
