@@ -100,23 +100,6 @@ std::vector<alfred_entry> list_alfred(const fs::path& root, const std::string& s
 }
 
 // The language backends are loaded once and shared read-only by every episode.
-struct shared_parser {  // film's statistical parser (each call uses its own workspace)
-  std::shared_ptr<const film::statistical_parser> model;
-  film::parsed_instruction parse(std::string_view goal) {
-    film::parser_workspace ws;
-    return model->parse(goal, ws);
-  }
-  film::parsed_instruction parse(std::string_view goal, std::span<const std::string> steps) {
-    film::parser_workspace ws;
-    return model->parse(goal, steps, ws);
-  }
-  std::vector<film::parsed_instruction> parse_n_best(std::string_view goal, std::span<const std::string> steps,
-                                                     std::size_t k) {
-    film::parser_workspace ws;
-    return model->parse_n_best(goal, steps, k, ws);
-  }
-};
-
 struct shared_film_table {  // FILM's precomputed BERT predictions
   std::shared_ptr<const film::film_prediction_parser> table;
   film::parsed_instruction parse(std::string_view goal) const { return table->parse(goal); }
@@ -127,7 +110,7 @@ struct language_backends {
   std::shared_ptr<const film::film_prediction_parser> film_table;
   // With --language gt the parser slot is never called.
   film::any_instruction_parser make() const {
-    if (parser) return film::any_instruction_parser{shared_parser{parser}};
+    if (parser) return film::any_instruction_parser{film::shared_statistical_parser{parser}};
     if (film_table) return film::any_instruction_parser{shared_film_table{film_table}};
     return film::any_instruction_parser{film::testing::instruction_parser_archetype{}};
   }

@@ -529,26 +529,6 @@ TEST_CASE("agent episodes: with learned depth, film+ interacts from within ALFRE
   CHECK(with.count > without.count);
 }
 
-namespace {
-// film's shipped parser, loaded once and shared by the episodes (each call with its own workspace).
-struct shared_statistical_parser {
-  std::shared_ptr<const film::statistical_parser> model;
-  film::parsed_instruction parse(std::string_view goal) const {
-    film::parser_workspace ws;
-    return model->parse(goal, ws);
-  }
-  film::parsed_instruction parse(std::string_view goal, std::span<const std::string> steps) const {
-    film::parser_workspace ws;
-    return model->parse(goal, steps, ws);
-  }
-  std::vector<film::parsed_instruction> parse_n_best(std::string_view goal, std::span<const std::string> steps,
-                                                     std::size_t k) const {
-    film::parser_workspace ws;
-    return model->parse_n_best(goal, steps, k, ws);
-  }
-};
-}  // namespace
-
 TEST_CASE("agent episodes: with film's parser, a misread class the scene lacks gives way to the next reading "
           "(reparse_alternatives)",
           "[agent][e2e][data]") {
@@ -565,7 +545,7 @@ TEST_CASE("agent episodes: with film's parser, a misread class the scene lacks g
       "pick_clean_then_place_in_recep-Ladle-None-DiningTable-27/trial_T20190911_131350_027076"};
   const std::vector<std::uint64_t> seeds{film::derive_seed(1, 188), film::derive_seed(1, 406)};
   const auto trajs = valid_seen_trajectories(*alfred, trials);
-  const shared_statistical_parser parser{std::make_shared<const film::statistical_parser>(
+  const film::shared_statistical_parser parser{std::make_shared<const film::statistical_parser>(
       film::statistical_parser::load(film::testing::default_parser_model()))};
   film::sim_episode_options o;
   o.ground_truth_language = false;
@@ -580,7 +560,7 @@ TEST_CASE("agent episodes: with film's parser, a misread class the scene lacks g
       auto cfg = film::presets::film_sim();
       film::presets::enable_film_plus(cfg);
       if (!on) cfg.reparse_alternatives = 0;
-      film::agent<film::ground_truth_perception, film::ground_truth_perception, shared_statistical_parser,
+      film::agent<film::ground_truth_perception, film::ground_truth_perception, film::shared_statistical_parser,
                   film::receptacle_prior_search<8>>
           a(film::ground_truth_perception{}, film::ground_truth_perception{}, parser, film::receptacle_prior_search<8>{}, cfg);
       const auto r = film::evaluate_sim_episode(ep.start, a, seed, o);

@@ -209,3 +209,24 @@ TEST_CASE("error modes: first goal found follows subtask 0", "[eval][error_modes
   log.decisions.push_back(step(1, fridge, action_kind::move_ahead));  // got past subtask 0
   CHECK(film::first_goal_found(log));
 }
+
+TEST_CASE("error modes: a right first reading given up for a wrong one is its target not found", "[eval][error_modes]") {
+  // The agent began with the right reading (apple into the fridge), did not find the fridge, and
+  // went on with a reading whose counter it found (agent_config::reparse_alternatives).
+  auto log = base_log({step(1, counter, action_kind::move_ahead, true, true)});
+  log.ground_truth_params = params(film::task_type::pick_and_place_simple, apple, fridge);
+  log.parsed_params = params(film::task_type::pick_and_place_simple, apple, counter);
+  log.first_reading_change = episode_log::reading_change{*log.ground_truth_params, fridge, 412};
+  auto d = film::classify_episode(log);
+  CHECK(d.mode == error_mode::goal_object_not_found);
+  CHECK_THAT(d.details, Contains("the right reading's target Fridge was not on the map by decision 412") &&
+                            Contains("parsed pick_and_place_simple(Apple, CounterTop"));
+  log.classes_in_closed_receptacles = {fridge};  // the missing target was shut away
+  CHECK(film::classify_episode(log).mode == error_mode::object_in_closed_receptacle);
+  // A wrong first reading given up for another wrong one stays a language error …
+  log.first_reading_change->first = params(film::task_type::pick_and_place_simple, apple, film::alfred_class("Drawer"));
+  CHECK(film::classify_episode(log).mode == error_mode::language_processing_error);
+  // … and a change to the right reading is judged as any right parse.
+  log.parsed_params = log.ground_truth_params;
+  CHECK(film::classify_episode(log).mode != error_mode::language_processing_error);
+}

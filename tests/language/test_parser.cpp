@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <random>
 #include <string>
 #include <tuple>
@@ -854,4 +855,24 @@ TEST_CASE("parser evaluation: evaluate_n_best counts where the gold tuple is amo
   const auto nb = film::evaluate_n_best(p, real, 5, false);
   CHECK(nb.recall(1) == Approx(first.all_fields_accuracy()));
   CHECK(nb.recall(5) >= nb.recall(1));
+}
+
+TEST_CASE("parser: shared_statistical_parser answers as its model, and copies share it", "[language][parser]") {
+  static_assert(film::StepAwareInstructionParser<film::shared_statistical_parser>);
+  static_assert(film::NBestInstructionParser<film::shared_statistical_parser>);
+  const auto model = std::make_shared<const film::statistical_parser>(shipped());
+  const film::shared_statistical_parser a{model};
+  const film::shared_statistical_parser b = a;
+  CHECK(&b.model() == model.get());
+  film::parser_workspace ws;
+  const std::vector<std::string> steps{"pick up the apple", "put the apple on the counter"};
+  for (const char* goal : {"Put a chilled apple on the counter.", "Put the apple away.", ""}) {
+    INFO(goal);
+    CHECK(a.parse(goal) == model->parse(goal, ws));
+    CHECK(b.parse(goal, steps) == model->parse(goal, steps, ws));
+    CHECK(a.parse_n_best(goal, steps, 4) == model->parse_n_best(goal, steps, 4, ws));
+  }
+  CHECK_THROWS_WITH(film::shared_statistical_parser{nullptr}, Catch::Matchers::Contains("model is null"));
+  CHECK_THROWS_WITH(film::shared_statistical_parser{std::make_shared<const film::statistical_parser>()},
+                    Catch::Matchers::Contains("an empty parser"));
 }

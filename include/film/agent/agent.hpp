@@ -94,6 +94,13 @@ struct agent_log_entry {
   std::string error;                   ///< the environment's error text when it failed
 };
 
+/// A reading of the instruction the agent keeps besides the one it follows
+/// (agent_config::reparse_alternatives).
+struct kept_reading {
+  parsed_instruction reading;  ///< the parser's reading
+  subtask_list subtasks;       ///< its expansion into FILM's template (FILM_SPEC §4.3)
+};
+
 /// A change of the agent's reading of the instruction (agent_config::reparse_alternatives).
 struct reparse_record {
   std::size_t decision = 0;       ///< the automaton's decision counter at the change
@@ -144,7 +151,8 @@ class agent {
                      std::optional<parsed_instruction> known = std::nullopt, std::uint64_t seed = 0,
                      std::span<const std::string> steps = {}) {
     rng_.seed(seed);
-    read_instruction(goal_text, known, steps);
+    reparses_.clear();
+    const std::vector<parsed_instruction> next_readings = read_instruction(goal_text, known, steps);
     used_parser_ = !known.has_value();
     log_.clear();
     decisions_log_.clear();
@@ -160,7 +168,7 @@ class agent {
     std::vector<class_id> cats = valid_instruction_ ? instruction_categories(instruction_) : std::vector<class_id>{};
     std::vector<class_id> map_cats = film_episode_categories(cats);
     policy_channels_ = fixed_channel_count + map_cats.size();  // the policy never sees the alternatives'
-    keep_alternatives(map_cats);
+    keep_alternatives(next_readings, map_cats);
     map_.set_categories(std::move(map_cats));
     alias_.assign(vocabulary_size, no_class);
     for (std::size_t i = 0; i < vocabulary_size; ++i) alias_[i] = static_cast<class_id>(i);
@@ -351,7 +359,7 @@ class agent {
   [[nodiscard]] bool used_parser() const noexcept { return used_parser_; }
   /// The parser's other readings the agent still keeps (agent_config::reparse_alternatives), most
   /// probable first.
-  [[nodiscard]] const std::vector<parsed_instruction>& alternatives() const noexcept { return alternatives_; }
+  [[nodiscard]] const std::vector<kept_reading>& alternatives() const noexcept { return alternatives_; }
   /// The changes of reading made in this episode (agent_config::reparse_alternatives), in order.
   [[nodiscard]] const std::vector<reparse_record>& reparses() const noexcept { return reparses_; }
   /// True when the instruction expanded into subtasks (FILM_SPEC §4.3).
@@ -387,45 +395,43 @@ class agent {
   static constexpr std::size_t vocabulary_size = alfred_class_count;
 
   // -- the instruction ----------------------------------------------------------------------
-  /// instruction_ (and, with agent_config::reparse_alternatives and a parser that ranks its
-  /// readings, the candidates for alternatives_, filtered by keep_alternatives()).
-  void read_instruction(std::string_view goal, const std::optional<parsed_instruction>& known,
-                        std::span<const std::string> steps) {
-    alternatives_.clear();
-    alternative_lists_.clear();
-    reparses_.clear();
+  /// instruction_ and, with agent_config::reparse_alternatives and a parser that ranks its
+  /// readings, the parser's next readings (candidates for keep_alternatives()).
+  [[nodiscard]] std::vector<parsed_instruction> read_instruction(std::string_view goal,
+                                                                 const std::optional<parsed_instruction>& known,
+                                                                 std::span<const std::string> steps) {
+    std::vector<parsed_instruction> next;
     if (known) {
       instruction_ = *known;
-      return;
+      return next;
     }
     if constexpr (NBestInstructionParser<P>) {
       if (cfg_.reparse_alternatives > 0) {
         std::vector<parsed_instruction> ranked = parser_.parse_n_best(goal, steps, cfg_.reparse_alternatives + 1);
         if (!ranked.empty()) {
           instruction_ = ranked.front();
-          alternatives_.assign(std::make_move_iterator(ranked.begin() + 1), std::make_move_iterator(ranked.end()));
-          return;
+          next.assign(std::make_move_iterator(ranked.begin() + 1), std::make_move_iterator(ranked.end()));
+          return next;
         }
       }
     }
     instruction_ = parse_instruction(parser_, goal, steps);
+    return next;
   }
-  /// Keeps the alternatives that expand into subtasks and share the instruction's class aliases
-  /// (the map's labels were aliased by them), with their subtask lists; adds their categories to
-  /// `map_cats` (after the instruction's).
-  void keep_alternatives(std::vector<class_id>& map_cats) {
-    if (!valid_instruction_) alternatives_.clear();
+  /// alternatives_: the `candidates` that expand into subtasks and share the instruction's class
+  /// aliases (the map's labels are aliased by them), none when the instruction itself does not
+  /// expand; adds their categories to `map_cats` (after the instruction's).
+  void keep_alternatives(const std::vector<parsed_instruction>& candidates, std::vector<class_id>& map_cats) {
+    alternatives_.clear();
+    if (!valid_instruction_) return;
     const std::vector<class_alias> aliases = film_aliases(instruction_);
-    std::size_t kept = 0;
-    for (std::size_t k = 0; k < alternatives_.size(); ++k) {
-      std::optional<subtask_list> l = try_expand(alternatives_[k]);
-      if (!l || film_aliases(alternatives_[k]) != aliases) continue;
-      for (const class_id c : instruction_categories(alternatives_[k]))
-        if (c >= 0 && std::find(map_cats.begin(), map_cats.end(), c) == map_cats.end()) map_cats.push_back(c);
-      alternatives_[kept++] = alternatives_[k];
-      alternative_lists_.push_back(std::move(*l));
+    for (const parsed_instruction& c : candidates) {
+      std::optional<subtask_list> l = try_expand(c);
+      if (!l || film_aliases(c) != aliases) continue;
+      for (const class_id k : instruction_categories(c))
+        if (k >= 0 && std::find(map_cats.begin(), map_cats.end(), k) == map_cats.end()) map_cats.push_back(k);
+      alternatives_.push_back({c, std::move(*l)});
     }
-    alternatives_.resize(kept);
   }
   /// agent_config::reparse_alternatives, between decisions: when the current target has been off the
   /// map long enough, the first kept reading that continues the episode with another target that is
@@ -435,17 +441,14 @@ class agent {
     const class_id missing = automaton_.target_class();
     const std::optional<std::size_t> done = automaton_.template_progress();
     if (!done || region_on_map(missing)) return;
-    for (std::size_t k = 0; k < alternatives_.size(); ++k) {
-      const subtask_list& l = alternative_lists_[k];
-      if (!automaton_.continues_with(l)) continue;
-      const class_id next = l[*done].object;
+    for (auto it = alternatives_.begin(); it != alternatives_.end(); ++it) {
+      if (!automaton_.continues_with(it->subtasks)) continue;
+      const class_id next = it->subtasks[*done].object;
       if (next == missing || !region_on_map(next)) continue;
-      reparses_.push_back({automaton_.state().decisions, *done, missing, instruction_, alternatives_[k]});
-      instruction_ = alternatives_[k];
-      automaton_.replace_template(std::move(alternative_lists_[k]));
-      const auto at = static_cast<std::ptrdiff_t>(k);
-      alternatives_.erase(alternatives_.begin() + at);
-      alternative_lists_.erase(alternative_lists_.begin() + at);
+      reparses_.push_back({automaton_.state().decisions, *done, missing, instruction_, it->reading});
+      instruction_ = it->reading;
+      automaton_.replace_template(std::move(it->subtasks));
+      alternatives_.erase(it);
       policy_channels_ = map_.channels();  // the instruction's classes may lie among the added ones
       mask_class_.reset();                 // target_mask() reads instruction_
       new_target();
@@ -1097,8 +1100,7 @@ class agent {
   bool used_parser_ = false;
   // agent_config::reparse_alternatives: the kept readings and their subtasks, the changes made, and
   // how many map channels the search policy sees.
-  std::vector<parsed_instruction> alternatives_;
-  std::vector<subtask_list> alternative_lists_;
+  std::vector<kept_reading> alternatives_;
   std::vector<reparse_record> reparses_;
   std::size_t policy_channels_ = static_cast<std::size_t>(-1);
   bool valid_instruction_ = false;

@@ -160,23 +160,18 @@ episode_result evaluate_sim_episode(const sim::scene& start, Agent& a, std::uint
   log.success = r.success;
   log.ground_truth_params = gt;
   if (a.used_parser()) log.parsed_params = a.instruction();
-  log.classes_in_closed_receptacles = detail::classes_hidden_in_closed(env.state(), a.automaton().subtasks());
+  subtask_list targets = a.automaton().subtasks();
+  if constexpr (requires { a.reparses(); }) {  // agent_config::reparse_alternatives
+    if (a.used_parser() && !a.reparses().empty()) {
+      const reparse_record& c = a.reparses().front();
+      log.first_reading_change = episode_log::reading_change{c.from, c.missing, c.decision};
+      targets.push_back({c.missing});  // is the missing target hidden in a closed receptacle?
+    }
+  }
+  log.classes_in_closed_receptacles = detail::classes_hidden_in_closed(env.state(), targets);
   const error_diagnosis d = classify_episode(log, opt.rules);
   r.mode = d.mode;
   r.details = d.details;
-  if constexpr (requires { a.reparses(); }) {
-    // agent_config::reparse_alternatives: a right first reading given up for a wrong one is no
-    // language error: its target was not found (the reason the agent changed its reading).
-    if (!r.success && a.used_parser() && !a.reparses().empty() && same_task_for_film(a.reparses().front().from, gt) &&
-        !same_task_for_film(a.instruction(), gt)) {
-      const reparse_record& first = a.reparses().front();
-      const bool hidden = !detail::classes_hidden_in_closed(env.state(), {subtask{first.missing}}).empty();
-      r.mode = hidden ? error_mode::object_in_closed_receptacle : error_mode::goal_object_not_found;
-      r.details = "the right reading's target " + std::string(alfred_class_name(first.missing)) +
-                  " was not on the map by decision " + std::to_string(first.decision) +
-                  "; the agent went on with another reading: " + d.details;
-    }
-  }
   if (const auto f = a.first_goal_found_decision()) r.extra["first_goal_found_decision"] = static_cast<double>(*f);
   r.extra["first_goal_found"] = first_goal_found(log) ? 1.0 : 0.0;  // the paper's "% 1st Goal Found" (Tables 5-6)
   r.extra["decisions"] = static_cast<double>(a.automaton().state().decisions);

@@ -115,8 +115,18 @@ struct episode_log {
 
   /// Ground-truth task parameters (ALFRED's pddl_params), when known (train/valid episodes).
   std::optional<parsed_instruction> ground_truth_params;
-  /// The parameters the agent's instruction parser produced (absent = the agent used ground truth).
+  /// The parameters the agent's instruction parser produced (absent = the agent used ground truth);
+  /// after a change of reading, the last reading the agent followed.
   std::optional<parsed_instruction> parsed_params;
+  /// When the agent changed its reading of the instruction (agent_config::reparse_alternatives): its
+  /// first reading, the target of that reading it had not found, and the decision of the change.
+  struct reading_change {
+    parsed_instruction first;     ///< the reading the episode began with
+    class_id missing = no_class;  ///< its target that was not on the map
+    std::size_t decision = 0;     ///< the agent's decision counter at the change
+  };
+  /// The first change of reading, if there was one.
+  std::optional<reading_change> first_reading_change;
 
   /// Ground truth from the environment at the end of the episode: the classes of which every
   /// instance lies inside a closed receptacle (e.g. all Apples in a closed Fridge). Only the classes
@@ -188,8 +198,11 @@ inline std::string class_label(class_id c) {
 /// during F. The first rule that applies wins (the paper's "earlier error" order, Appendix A.6):
 ///  1. `success` → error_mode::success.
 ///  2. both parameter sets are present and differ as FILM reads them (same_task_for_film()) →
-///     language_processing_error;
-///     also when `subtask_count == 0` or the log is empty (nothing was attempted).
+///     language_processing_error, unless the agent began with a right reading and gave it up
+///     (`first_reading_change`): then its missing target was not found — it is in
+///     `classes_in_closed_receptacles` → object_in_closed_receptacle, else goal_object_not_found;
+///     also language_processing_error when `subtask_count == 0` or the log is empty (nothing was
+///     attempted).
 ///  3. X was never located: X ∈ `classes_in_closed_receptacles` → object_in_closed_receptacle,
 ///     else goal_object_not_found.
 ///  4. failed interactions ≥ `rules.min_interaction_failures` → interaction_failure.
@@ -222,6 +235,13 @@ inline std::string class_label(class_id c) {
     d += "(" + detail::class_label(g.object_target) + (g.object_sliced ? " sliced" : "") + ", " +
          detail::class_label(g.parent_target) + ", " + detail::class_label(g.mrecep_target) + ", " +
          detail::class_label(g.toggle_target) + ")";
+    if (const auto& c = log.first_reading_change; c && same_task_for_film(c->first, g)) {
+      const bool hidden = std::find(log.classes_in_closed_receptacles.begin(), log.classes_in_closed_receptacles.end(),
+                                    c->missing) != log.classes_in_closed_receptacles.end();
+      return {hidden ? error_mode::object_in_closed_receptacle : error_mode::goal_object_not_found,
+              "the right reading's target " + detail::class_label(c->missing) + " was not on the map by decision " +
+                  std::to_string(c->decision) + "; the agent went on with another reading: " + d + ended};
+    }
     return {error_mode::language_processing_error, d + ended};
   }
   if (log.subtask_count == 0 || log.decisions.empty())

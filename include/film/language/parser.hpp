@@ -1457,4 +1457,38 @@ inline statistical_parser train_step_parser(std::span<const labelled_goal> data,
   return train_parser(joined, options);
 }
 
+/// A copyable handle on one loaded statistical_parser that many agents share read-only (one per
+/// episode thread, e.g. film_eval's): each call parses with its own workspace, so copies may be
+/// used concurrently. A film::StepAwareInstructionParser and film::NBestInstructionParser.
+class shared_statistical_parser {
+ public:
+  /// @throws std::invalid_argument when `model` is null or empty.
+  explicit shared_statistical_parser(std::shared_ptr<const statistical_parser> model) : model_(std::move(model)) {
+    detail::require(model_ != nullptr && !model_->empty(),
+                    "film::shared_statistical_parser: model is ", model_ ? "an empty parser" : "null",
+                    ", expected a loaded statistical_parser");
+  }
+  /// statistical_parser::parse(goal, ws) with a fresh workspace.
+  [[nodiscard]] parsed_instruction parse(std::string_view goal) const {
+    parser_workspace ws;
+    return model_->parse(goal, ws);
+  }
+  /// statistical_parser::parse(goal, steps, ws) with a fresh workspace.
+  [[nodiscard]] parsed_instruction parse(std::string_view goal, std::span<const std::string> steps) const {
+    parser_workspace ws;
+    return model_->parse(goal, steps, ws);
+  }
+  /// statistical_parser::parse_n_best(goal, steps, k, ws) with a fresh workspace.
+  [[nodiscard]] std::vector<parsed_instruction> parse_n_best(std::string_view goal, std::span<const std::string> steps,
+                                                             std::size_t k) const {
+    parser_workspace ws;
+    return model_->parse_n_best(goal, steps, k, ws);
+  }
+  /// The shared model.
+  [[nodiscard]] const statistical_parser& model() const noexcept { return *model_; }
+
+ private:
+  std::shared_ptr<const statistical_parser> model_;
+};
+
 FILM_END_NAMESPACE
