@@ -73,32 +73,6 @@ struct settings {
 };
 
 // One ALFRED episode: a trajectory and the annotation to take the goal sentence from.
-struct alfred_entry {
-  fs::path traj;
-  std::size_t annotation = 0;
-};
-
-std::vector<alfred_entry> list_alfred(const fs::path& root, const std::string& split) {
-  const fs::path dir = root / "json_2.1.0" / split;
-  if (!fs::is_directory(dir)) throw std::invalid_argument("film_eval: --alfred: no folder " + dir.string());
-  std::vector<fs::path> trajs;
-  for (const auto& task : fs::directory_iterator(dir))
-    for (const auto& trial : fs::directory_iterator(task.path()))
-      if (fs::exists(trial.path() / "traj_data.json")) trajs.push_back(trial.path() / "traj_data.json");
-  std::sort(trajs.begin(), trajs.end());
-  // Every annotation is an episode, as in ALFRED's split files (task, repeat_idx).
-  std::vector<alfred_entry> out;
-  for (const auto& t : trajs) {
-    std::ifstream in(t);
-    const auto j = nlohmann::json::parse(in, nullptr, false);
-    std::size_t anns = 1;
-    if (!j.is_discarded() && j.contains("turk_annotations") && j["turk_annotations"].contains("anns"))
-      anns = std::max<std::size_t>(1, j["turk_annotations"]["anns"].size());
-    for (std::size_t a = 0; a < anns; ++a) out.push_back({t, a});
-  }
-  return out;
-}
-
 // The language backends are loaded once and shared read-only by every episode.
 struct shared_film_table {  // FILM's precomputed BERT predictions
   std::shared_ptr<const film::film_prediction_parser> table;
@@ -283,10 +257,10 @@ int main(int argc, char** argv) {
       language.film_table =
           std::make_shared<const film::film_prediction_parser>(film::film_prediction_parser::load(s.film_predictions));
     }
-    std::vector<alfred_entry> alfred;
+    std::vector<film::sim::alfred_split_entry> alfred;
     if (s.suite == "alfred") {
       if (s.alfred.empty()) throw std::invalid_argument("film_eval: --suite alfred needs --alfred DIR");
-      alfred = list_alfred(s.alfred, s.split);
+      alfred = film::sim::list_alfred_split(s.alfred, s.split);
       if (s.episodes > 0 && s.episodes < alfred.size()) alfred.resize(s.episodes);
     }
     const std::size_t count = s.suite == "alfred" ? alfred.size() : (s.episodes > 0 ? s.episodes : 70);
@@ -303,7 +277,7 @@ int main(int argc, char** argv) {
       if (s.suite == "alfred") {
         film::sim::import_options io;
         io.annotation = alfred[ctx.index].annotation;
-        auto ep = film::sim::import_alfred(alfred[ctx.index].traj, layouts, io);
+        auto ep = film::sim::import_alfred(alfred[ctx.index].trajectory, layouts, io);
         scene = std::move(ep.start);
         id = ep.task + ":" + std::to_string(io.annotation);
       } else {

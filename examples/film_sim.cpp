@@ -136,18 +136,6 @@ nlohmann::json replay_line(const std::string& task, const sim::scene& s, const s
   return j;
 }
 
-std::vector<fs::path> split_trajectories(const fs::path& alfred, const std::string& split) {
-  std::vector<fs::path> out;
-  const fs::path d = alfred / "json_2.1.0" / split;
-  if (!fs::is_directory(d)) throw std::runtime_error("film_sim: no split folder '" + d.string() + "'");
-  for (const auto& task : fs::directory_iterator(d))
-    if (task.is_directory())
-      for (const auto& trial : fs::directory_iterator(task.path()))
-        if (fs::exists(trial.path() / "traj_data.json")) out.push_back(trial.path() / "traj_data.json");
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -233,7 +221,7 @@ int main(int argc, char** argv) {
       const auto t0 = std::chrono::steady_clock::now();
       std::map<std::string, std::array<std::size_t, 4>> per_type;  // episodes, successes, satisfied, total
       std::size_t n = 0, ok = 0, errors = 0;
-      for (const auto& t : split_trajectories(alfred_dir, split)) {
+      for (const auto& t : film::sim::alfred_split_trajectories(alfred_dir, split)) {
         try {
           const auto ep = sim::import_alfred(t, layouts);
           sim::simulator_options so;

@@ -526,3 +526,56 @@ TEST_CASE("planning: bad configuration and shapes throw", "[planning][errors]") 
   const auto d = nav.next_action(e.obs(), {0.2, 0.2, 0.0}, e.g());
   REQUIRE(d.status == film::nav_status::no_goal);
 }
+
+TEST_CASE("planning: fmm_sources(), traversable() and agent_cell() are the problem the navigator solved", "[planning]") {
+  // A fresh full solve of the exposed problem gives the navigator's distance at the agent, bit for
+  // bit, on a map with a wall (two decisions) and with a goal the dilation fallback had to grow.
+  const auto solve_exposed = [](const film::navigator<>& nav) {
+    const film::const_mask_view trav = nav.traversable();
+    film::fmm_workspace<> ws(trav.shape[0], trav.shape[1]);
+    film::fmm_problem pb;
+    pb.traversable = trav;
+    pb.sources = nav.fmm_sources();
+    film::fmm_options opt;
+    opt.order = nav.config().fmm_order;
+    opt.unblock_sources = true;
+    (void)film::fast_marching(pb, opt, ws);
+    return ws.value(nav.agent_cell());
+  };
+  const auto check = [&](const film::navigator<>& nav, const film::nav_decision& d, film::cell agent) {
+    const auto pad = static_cast<std::int32_t>(nav.config().pad);
+    REQUIRE(nav.agent_cell() == film::cell{agent.row + pad, agent.col + pad});
+    REQUIRE_FALSE(nav.fmm_sources().empty());
+    const double v = solve_exposed(nav);
+    if (std::isfinite(d.goal_distance_cells))
+      REQUIRE(v == d.goal_distance_cells);
+    else
+      REQUIRE(std::isinf(v));
+  };
+  map_fixture m(100);
+  m.wall(20, 80, 48, 52);
+  m.goal[50 * 100 + 80] = 1;
+  m.goal[51 * 100 + 80] = 1;
+  film::navigator<> nav(100, 100);
+  REQUIRE(nav.fmm_sources().empty());
+  auto d = nav.next_action(m.obs(), at({50, 20}, 0.0), m.g());
+  check(nav, d, {50, 20});
+  // Every source is a goal cell (padded) of the plain goal.
+  const auto pad = static_cast<std::int32_t>(nav.config().pad);
+  for (const film::cell& s : nav.fmm_sources())
+    REQUIRE(m.goal[static_cast<std::size_t>(s.row - pad) * 100 + static_cast<std::size_t>(s.col - pad)] == 1);
+  d = nav.next_action(m.obs(), at({30, 30}, 90.0), m.g());
+  check(nav, d, {30, 30});
+  // A goal inside a box: the dilation fallback's last solve is the one exposed.
+  map_fixture b(100);
+  b.box(40, 61, 40, 61);
+  b.goal[50 * 100 + 50] = 1;
+  film::navigator<> nav2(100, 100);
+  (void)nav2.next_action(b.obs(), at({20, 20}, 0.0), b.g());
+  d = nav2.next_action(b.obs(), at({20, 20}, 0.0), b.g());
+  REQUIRE(nav2.dilation_degree() > 0);
+  REQUIRE(nav2.fmm_sources().size() > 1);  // the cross-dilated goal
+  check(nav2, d, {20, 20});
+  nav2.reset();
+  REQUIRE(nav2.fmm_sources().empty());
+}

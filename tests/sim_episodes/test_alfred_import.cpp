@@ -12,6 +12,7 @@
 
 #include "support/data.hpp"
 #include "support/film_catch.hpp"
+#include "support/scratch_dir.hpp"
 
 namespace fs = std::filesystem;
 
@@ -19,16 +20,45 @@ namespace {
 std::vector<fs::path> all_trajectories(const fs::path& alfred) {
   std::vector<fs::path> out;
   for (const char* split : {"train", "valid_seen"}) {
-    const fs::path d = alfred / "json_2.1.0" / split;
-    if (!fs::is_directory(d)) continue;
-    for (const auto& task : fs::directory_iterator(d))
-      for (const auto& trial : fs::directory_iterator(task.path()))
-        if (fs::exists(trial.path() / "traj_data.json")) out.push_back(trial.path() / "traj_data.json");
+    if (!fs::is_directory(alfred / "json_2.1.0" / split)) continue;
+    const auto t = film::sim::alfred_split_trajectories(alfred, split);
+    out.insert(out.end(), t.begin(), t.end());
   }
   std::sort(out.begin(), out.end());
   return out;
 }
 }  // namespace
+
+TEST_CASE("alfred_import: a split's episodes are every annotation of every trajectory, in path order", "[sim_episodes]") {
+  const film::testing::scratch_dir tmp("alfred_import", "split");
+  const auto write = [&](const std::string& rel, const std::string& text) {
+    fs::create_directories((tmp.path / rel).parent_path());
+    std::ofstream(tmp.path / rel) << text;
+  };
+  const std::string root = "json_2.1.0/valid_seen/";
+  write(root + "pick_two-B/trial_2/traj_data.json", R"({"turk_annotations": {"anns": [{}, {}, {}]}})");
+  write(root + "pick_two-B/trial_1/traj_data.json", R"({"turk_annotations": {"anns": [{}]}})");
+  write(root + "look_at-A/trial_9/traj_data.json", "{ not json");  // one episode; import_alfred() reports it
+  write(root + "look_at-A/trial_8/notes.txt", "no trajectory here");
+  write(root + "stray_file.json", "{}");  // not a task folder
+  const auto trajs = film::sim::alfred_split_trajectories(tmp.path, "valid_seen");
+  REQUIRE(trajs.size() == 3);
+  CHECK(trajs[0] == tmp.path / root / "look_at-A/trial_9/traj_data.json");
+  CHECK(trajs[1] == tmp.path / root / "pick_two-B/trial_1/traj_data.json");
+  CHECK(trajs[2] == tmp.path / root / "pick_two-B/trial_2/traj_data.json");
+  const auto eps = film::sim::list_alfred_split(tmp.path, "valid_seen");
+  REQUIRE(eps.size() == 5);
+  CHECK(eps[0].trajectory == trajs[0]);
+  CHECK(eps[0].annotation == 0);
+  CHECK(eps[1].trajectory == trajs[1]);
+  for (std::size_t k = 0; k < 3; ++k) {
+    CHECK(eps[2 + k].trajectory == trajs[2]);
+    CHECK(eps[2 + k].annotation == k);
+  }
+  REQUIRE_THROWS_AS(film::sim::list_alfred_split(tmp.path, "valid_unseen"), std::invalid_argument);
+  REQUIRE_THROWS_WITH(film::sim::list_alfred_split(tmp.path, "valid_unseen"),
+                      Catch::Matchers::Contains("no split folder") && Catch::Matchers::Contains("valid_unseen"));
+}
 
 TEST_CASE("alfred_import: every trajectory of the sample imports into a valid scene", "[sim_episodes][data]") {
   const auto alfred = film::testing::alfred_data_dir();

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <limits>
 #include <optional>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -99,6 +100,8 @@ class navigator {
     last_action_ = action_kind::stop;
     decisions_ = 0;
     field_valid_ = false;
+    sources_.clear();
+    agent_p_ = {};
   }
   /// Call when the goal changes (a new search goal or subtask, FILM_SPEC §2.4): resets the dilation
   /// degree, forgets the wall goal and returns to the configured obstacle dilation
@@ -136,6 +139,7 @@ class navigator {
     build_traversable(obstacle, agent);
     const auto p = static_cast<std::int32_t>(cfg_.pad);
     const cell agent_p{agent.row + p, agent.col + p};
+    agent_p_ = agent_p;
     // §2.4: padded goal.
     std::fill(goal_pad_.begin(), goal_pad_.end(), std::uint8_t{0});
     std::size_t goal_cells = 0;
@@ -238,6 +242,12 @@ class navigator {
   [[nodiscard]] const_mask_view collision_map() const noexcept { return make_view(collision_.data(), rows_, cols_); }
   /// The last traversable map ((H + 2·pad) × (W + 2·pad), 1 = traversable).
   [[nodiscard]] const_mask_view traversable() const noexcept { return make_view(trav_.data(), prow_, pcol_); }
+  /// The target cells (FMM sources) of the last solve or field reuse, in the padded coordinates
+  /// of traversable(); with traversable() and agent_cell() the last FMM problem of the decision
+  /// (benchmarks/fmm/record_fmm_problems.cpp records them). Empty after reset(); left as they were by a decision without a goal.
+  [[nodiscard]] std::span<const cell> fmm_sources() const noexcept { return sources_; }
+  /// The agent's cell at the last decision, in the padded coordinates of traversable().
+  [[nodiscard]] cell agent_cell() const noexcept { return agent_p_; }
   /// The configuration.
   [[nodiscard]] const planning_config& config() const noexcept { return cfg_; }
   /// FMM solves run so far (since construction), and distance fields reused instead of a solve
@@ -526,6 +536,7 @@ class navigator {
   std::vector<blocked_move> blocked_;  // planning_config::avoid_blocked_moves: this episode's blocked moves
   std::size_t vetoed_ = 0;
   std::optional<cell> wall_goal_;
+  cell agent_p_{};  // the agent's padded cell at the last decision (agent_cell())
   std::size_t collision_width_ = 5;
   std::optional<pose2> last_pose_;
   action_kind last_action_ = action_kind::stop;

@@ -923,6 +923,49 @@ inline void add_blocked_cell_fillers(scene& s, std::size_t n_fixed, double heigh
   return ep;
 }
 
+/// One episode of an ALFRED split: a trajectory and one of its annotations (ALFRED's split files
+/// list (task, repeat_idx) pairs; every annotation is an episode).
+struct alfred_split_entry {
+  std::filesystem::path trajectory;  ///< the `traj_data.json` file
+  std::size_t annotation = 0;        ///< index into its `turk_annotations.anns[]` (import_options::annotation)
+};
+
+/// The `traj_data.json` files of `<alfred>/json_2.1.0/<split>/<task>/<trial>/`, sorted by path.
+/// @throws std::invalid_argument naming the folder when `<alfred>/json_2.1.0/<split>` is not a folder.
+[[nodiscard]] inline std::vector<std::filesystem::path> alfred_split_trajectories(const std::filesystem::path& alfred,
+                                                                                  std::string_view split) {
+  namespace fs = std::filesystem;
+  const fs::path dir = alfred / "json_2.1.0" / fs::path(split);
+  film::detail::require(fs::is_directory(dir), "film::sim::alfred_split_trajectories(): no split folder '", dir.string(),
+                        "' (expected <alfred>/json_2.1.0/<split>/<task>/<trial>/traj_data.json)");
+  std::vector<fs::path> out;
+  for (const auto& task : fs::directory_iterator(dir))
+    if (task.is_directory())
+      for (const auto& trial : fs::directory_iterator(task.path()))
+        if (fs::exists(trial.path() / "traj_data.json")) out.push_back(trial.path() / "traj_data.json");
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+/// Every episode of an ALFRED split: each annotation of each trajectory of
+/// alfred_split_trajectories(), in that order. A trajectory whose annotations cannot be read counts
+/// as one episode (import_alfred() then reports what is wrong with it).
+/// @throws std::invalid_argument as alfred_split_trajectories().
+[[nodiscard]] inline std::vector<alfred_split_entry> list_alfred_split(const std::filesystem::path& alfred,
+                                                                      std::string_view split) {
+  std::vector<alfred_split_entry> out;
+  for (const auto& t : alfred_split_trajectories(alfred, split)) {
+    std::ifstream in(t);
+    const auto j = nlohmann::json::parse(in, nullptr, false);
+    std::size_t anns = 1;
+    if (!j.is_discarded() && j.is_object() && j.contains("turk_annotations") && j["turk_annotations"].is_object() &&
+        j["turk_annotations"].contains("anns") && j["turk_annotations"]["anns"].is_array())
+      anns = std::max<std::size_t>(1, j["turk_annotations"]["anns"].size());
+    for (std::size_t a = 0; a < anns; ++a) out.push_back({t, a});
+  }
+  return out;
+}
+
 }  // namespace sim
 
 FILM_END_NAMESPACE
