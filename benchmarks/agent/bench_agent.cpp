@@ -11,7 +11,8 @@
 //   projection — a voxel_projector projecting the same frame at the agent's pose into a second map;
 //   planning   — a navigator given the agent's obstacle map, pose and goal (search cell or the
 //                target's region) whenever the agent planned; a second one runs with the
-//                planner's fast paths off, for the cost without them;
+//                planner's fast paths off, for the cost without them, and a third with every
+//                fast path but resume_distance_field (planning_noresume_*);
 //   search     — the search policy on the agent's map every 25th decision (per call).
 // Medians (and means, p90, max) over the timed decisions are reported as counters, in ms of thread
 // CPU time (the machine is shared; the wall-clock median is decision_ms_wall). Arg 0 = warm-up
@@ -68,7 +69,8 @@ void bm_agent_decision(benchmark::State& state) {
   film::agent_config cfg = film::presets::film_sim();
   // Arg 1: the planner's exact fast paths (distance-field reuse, skipped unreachable solves) on / off.
   if (state.range(2) != 0) film::presets::enable_film_plus(cfg);
-  cfg.planning.reuse_distance_field = cfg.planning.skip_unreachable_solves = state.range(1) != 0;
+  cfg.planning.reuse_distance_field = cfg.planning.skip_unreachable_solves = cfg.planning.resume_distance_field =
+      state.range(1) != 0;
   std::uint64_t seed = 0;
   auto ep = film::sim::generate_episode(1);
   film::sim::simulator env(ep.start);
@@ -82,9 +84,12 @@ void bm_agent_decision(benchmark::State& state) {
   std::vector<float> depth;
   std::vector<std::int32_t> labels, instances;
   film::planning_config slow_cfg = cfg.planning;
-  slow_cfg.reuse_distance_field = slow_cfg.skip_unreachable_solves = false;
+  slow_cfg.reuse_distance_field = slow_cfg.skip_unreachable_solves = slow_cfg.resume_distance_field = false;
+  film::planning_config noresume_cfg = cfg.planning;
+  noresume_cfg.resume_distance_field = false;
   film::navigator<> nav(cfg.grid.rows(), cfg.grid.cols(), cfg.planning, cfg.planner_seed);
   film::navigator<> nav_slow(cfg.grid.rows(), cfg.grid.cols(), slow_cfg, cfg.planner_seed);
+  film::navigator<> nav_noresume(cfg.grid.rows(), cfg.grid.cols(), noresume_cfg, cfg.planner_seed);
   std::vector<std::uint8_t> goal(cfg.grid.rows() * cfg.grid.cols());
   policy shadow_policy;
   std::array<float, 64> grid{};
@@ -105,13 +110,14 @@ void bm_agent_decision(benchmark::State& state) {
       lut = shadow_map.category_lut(film::alfred_class_count);
       nav.reset();
       nav_slow.reset();
+      nav_noresume.reset();
       last_goal = {-1, -1};
       last_target = -2;
       return;
     }
   };
   std::vector<double> dec_c, dec_w, act_c, act_w, obs_c, obs_w, proj_c, proj_w, plan_c, plan_w, slow_c, slow_w,
-      search_c, search_w;
+      noresume_c, noresume_w, search_c, search_w;
   std::size_t decisions = 0;
   restart();
   for (auto _ : state) {
@@ -141,6 +147,7 @@ void bm_agent_decision(benchmark::State& state) {
       if (!(e.goal_cell == last_goal) || e.target != last_target) {
         nav.new_goal();
         nav_slow.new_goal();
+        nav_noresume.new_goal();
       }
       last_goal = e.goal_cell;
       last_target = e.target;
@@ -152,6 +159,9 @@ void bm_agent_decision(benchmark::State& state) {
       const stopwatch t_slow;
       benchmark::DoNotOptimize(nav_slow.next_action(ov, e.pose, gv, found));
       t_slow.add(slow_c, slow_w);
+      const stopwatch t_noresume;
+      benchmark::DoNotOptimize(nav_noresume.next_action(ov, e.pose, gv, found));
+      t_noresume.add(noresume_c, noresume_w);
     }
     r = env.step(act);  // the simulator's rendering is not part of the agent's decision
     state.ResumeTiming();
@@ -217,6 +227,13 @@ void bm_agent_decision(benchmark::State& state) {
   state.counters["observe_mean_ms"] = mean(obs_c);
   state.counters["planning_mean_ms"] = mean(plan_c);
   state.counters["planning_noreuse_mean_ms"] = mean(slow_c);
+  state.counters["planning_p90_ms"] = p90(plan_c);
+  state.counters["planning_noreuse_p90_ms"] = p90(slow_c);
+  state.counters["planning_noresume_mean_ms"] = mean(noresume_c);
+  state.counters["planning_noresume_p90_ms"] = p90(noresume_c);
+  state.counters["fmm_resumed_pct"] =
+      nav.fmm_solves() == 0 ? 0.0
+                            : 100.0 * static_cast<double>(nav.resumed_solves()) / static_cast<double>(nav.fmm_solves());
   state.counters["projection_mean_ms"] = mean(proj_c);
 }
 BENCHMARK(bm_agent_decision)

@@ -133,6 +133,44 @@ void bm_window(benchmark::State& state) {
   state.counters["frozen"] = static_cast<double>(res.frozen);
 }
 
+// The navigator's re-plan after its map changed near the agent: the room pattern, the agent D cells
+// (arg 1) right of the goal, the agent's cell as the query at its level, order 2, exact heap; every
+// iteration toggles a 4 x 4 obstacle 10 cells from the agent toward the goal (a newly seen box, then
+// gone again) and solves afresh (mode 0) or resumes the last solve (mode 1, fast_marching_resume).
+void bm_replan(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  room rm(n);
+  rm.agent = rm.nearest_free({rm.goal.row, rm.goal.col + static_cast<std::int32_t>(state.range(1))});
+  film::fmm_workspace<> ws(rm.n, rm.n);
+  film::fmm_problem pb;
+  pb.traversable = film::make_view(static_cast<const std::uint8_t*>(rm.free.data()), rm.n, rm.n);
+  const film::cell src[] = {rm.goal};
+  const film::cell query[] = {rm.agent};
+  pb.sources = src;
+  pb.queries = query;
+  film::fmm_options opt;
+  opt.complete_query_level = true;
+  opt.unblock_sources = true;
+  const bool resume = state.range(2) != 0;
+  (void)film::fast_marching(pb, opt, ws);
+  std::vector<std::uint8_t> saved = rm.free;
+  const auto r0 = static_cast<std::size_t>(rm.agent.row), c0 = static_cast<std::size_t>(rm.agent.col) - 12;
+  film::fmm_result res;
+  std::size_t kept = 0, iterations = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    for (std::size_t r = r0 - 2; r < r0 + 2; ++r)
+      for (std::size_t c = c0; c < c0 + 4; ++c) rm.free[r * n + c] = rm.free[r * n + c] == saved[r * n + c] ? 0 : saved[r * n + c];
+    state.ResumeTiming();
+    res = resume ? film::fast_marching_resume(pb, opt, ws) : film::fast_marching(pb, opt, ws);
+    benchmark::DoNotOptimize(res);
+    kept += res.kept;
+    ++iterations;
+  }
+  state.counters["frozen"] = static_cast<double>(res.frozen);
+  state.counters["kept"] = static_cast<double>(kept) / static_cast<double>(std::max<std::size_t>(1, iterations));
+}
+
 // Args: n, order, pattern.
 void sizes(benchmark::internal::Benchmark* b) {
   b->ArgNames({"n", "order", "pattern"});
@@ -157,3 +195,7 @@ BENCHMARK_TEMPLATE(bm_full, film::binary_heap_queue)->Apply(sizes);
 BENCHMARK_TEMPLATE(bm_full, film::untidy_queue)->Apply(sizes);
 BENCHMARK_TEMPLATE(bm_window, film::binary_heap_queue)->Apply(window_sizes);
 BENCHMARK_TEMPLATE(bm_window, film::untidy_queue)->Apply(window_sizes);
+BENCHMARK(bm_replan)
+    ->ArgNames({"n", "distance", "resume"})
+    ->ArgsProduct({{240}, {20, 40, 80, 120}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond);

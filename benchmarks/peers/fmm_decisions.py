@@ -74,6 +74,7 @@ def main():
     ap.add_argument("--limit", type=int, default=0, help="use at most N problems, evenly spaced (0 = all)")
     ap.add_argument("--plot", default="", help="write ratio against distance as a PNG")
     ap.add_argument("--check-only", action="store_true", help="only the value checks, no timing")
+    ap.add_argument("--csv", default="", help="write one row per problem (times, ratios, distance, reuse)")
     a = ap.parse_args()
     exe = os.path.abspath(a.film_fmm)
     with open(os.path.join(a.problems, "problems.jsonl")) as f:
@@ -164,6 +165,23 @@ def main():
     if sel.any():
         print(f"| unreachable | {int(sel.sum())} | {np.median(t_sk[sel]):.2f} | {np.median(t_heap[sel]):.3f} | "
               f"{np.median(x_heap[sel]):.1f} | {np.median(x_unt[sel]):.1f} |")
+    if a.csv:
+        by_id = {p["problem"]: p for p in problems}
+        with open(a.csv, "w") as f:
+            f.write("problem,episode,planned_decision,reused,solves,agent_distance,skfmm_film_ms,heap_ms,untidy_ms,"
+                    "frozen_heap,reached_skfmm\n")
+            for r in rows:
+                p = by_id[r[0]]
+                f.write(f"{r[0]},{p['episode']},{p['planned_decision']},{int(p['reused'])},{p['solves']},{r[1]},"
+                        f"{r[2]:.4f},{r[3]:.4f},{r[4]:.4f},{r[5]},{r[8]}\n")
+        print(f"\nper problem: {a.csv}")
+    # Where the navigator reused its distance field it ran no solve at all at that decision
+    # (planning_config::reuse_distance_field): the ratios of the decisions it did solve.
+    solved = np.array([not next(p for p in problems if p["problem"] == r[0])["reused"] for r in rows])
+    if solved.any() and not solved.all():
+        print(f"\ndecisions that ran a solve (the others reused the field): {int(solved.sum())} of {len(rows)}; "
+              f"x heap {quantiles(x_heap[solved])}, x untidy {quantiles(x_unt[solved])} (min / p10 / median / p90 / max); "
+              f"agent distance {quantiles(dist[solved & np.isfinite(dist)])}")
     if a.plot:
         import matplotlib
         matplotlib.use("Agg")

@@ -28,7 +28,7 @@ void bm_decision(benchmark::State& state) {
       for (std::size_t c = 50; c < 66; ++c) goal[r * n + c] = 1;  // an object region
   }
   film::planning_config cfg;
-  cfg.reuse_distance_field = state.range(1) != 0;
+  cfg.reuse_distance_field = cfg.resume_distance_field = state.range(1) != 0;  // 0: a fresh solve every decision
   film::navigator<> nav(n, n, cfg);
   const film::pose2 pose{6.0, 6.0, 0.0};
   for (auto _ : state) {

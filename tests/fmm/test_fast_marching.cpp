@@ -656,3 +656,109 @@ TEST_CASE("fast_marching: the blockwise field copy and blocked count equal the p
     }
   }
 }
+
+TEST_CASE("fast_marching_resume: after changed cells it gives a fresh solve's field and counts, bit for bit", "[fmm]") {
+  // Random grids solved in one workspace, then the mask changed (cells blocked and unblocked in a
+  // patch, sometimes next to a source, sometimes none); the resumed solve must equal a fresh solve
+  // of the new mask in every value, the status and every count, for full fields, early exits at the
+  // queries' level, plain early exits and caps, at both orders and with FILM's unblocked sources.
+  const auto seed = film::testing::test_seed(2026);
+  INFO("seed " << seed << " (FILM_TEST_SEED)");
+  std::mt19937 g(static_cast<std::mt19937::result_type>(seed));
+  std::size_t kept_any = 0, replays = 0, fallbacks = 0;
+  for (int trial = 0; trial < 160; ++trial) {
+    INFO("trial " << trial);
+    const int rows = 30 + trial % 23, cols = 40 + trial % 17;
+    grid gr = random_grid(g, rows, cols, 0.05 * (trial % 5), 1 + trial % 4);
+    film::fmm_options opt;
+    opt.order = 1 + trial % 2;
+    opt.unblock_sources = trial % 3 == 0;
+    if (opt.unblock_sources)  // FILM's goal cells on obstacles
+      for (const auto& s : gr.sources) gr.free[static_cast<std::size_t>(s.row * cols + s.col)] = trial % 2 == 0 ? 0 : 1;
+    std::vector<film::cell> queries;
+    const int mode = trial % 4;  // 0 full, 1 query level, 2 plain early exit, 3 cap
+    std::uniform_int_distribution<int> rr(0, rows - 1), cc(0, cols - 1);
+    if (mode == 1 || mode == 2) queries.push_back({rr(g), cc(g)});
+    if (mode == 1) opt.complete_query_level = true;
+    if (mode == 3) opt.max_distance = 5.0 + trial % 20;
+    film::fmm_workspace<> ws(static_cast<std::size_t>(rows), static_cast<std::size_t>(cols));
+    film::fmm_problem pb;
+    pb.sources = gr.sources;
+    pb.queries = queries;
+    pb.traversable = film::make_view(gr.free.data(), rows, cols);
+    (void)film::fast_marching(pb, opt, ws);
+    for (int step = 0; step < 3; ++step) {
+      // Change a patch: flip cells with probability 0.3 (none in one step of four).
+      std::vector<unsigned char> next = gr.free;
+      if ((trial + step) % 4 != 0) {
+        const int r0 = rr(g), c0 = cc(g), h = 1 + trial % 6, w = 1 + (trial / 3) % 6;
+        std::uniform_real_distribution<double> u(0.0, 1.0);
+        for (int r = r0; r < std::min(rows, r0 + h); ++r)
+          for (int c = c0; c < std::min(cols, c0 + w); ++c)
+            if (u(g) < 0.3) next[static_cast<std::size_t>(r * cols + c)] ^= 1;
+      }
+      gr.free = next;
+      if (mode == 1 || mode == 2) queries[0] = {rr(g), cc(g)};  // the agent moved
+      pb.traversable = film::make_view(gr.free.data(), rows, cols);
+      pb.queries = queries;
+      std::vector<double> resumed(gr.free.size()), fresh(gr.free.size());
+      const auto a = film::fast_marching_resume(pb, opt, ws, film::make_view(resumed.data(), rows, cols));
+      film::fmm_workspace<> ws2(static_cast<std::size_t>(rows), static_cast<std::size_t>(cols));
+      const auto b = film::fast_marching(pb, opt, ws2, film::make_view(fresh.data(), rows, cols));
+      REQUIRE(a.status == b.status);
+      REQUIRE(a.frozen == b.frozen);
+      REQUIRE(a.unreached == b.unreached);
+      REQUIRE(a.blocked == b.blocked);
+      REQUIRE(std::bit_cast<std::uint64_t>(a.max_value) == std::bit_cast<std::uint64_t>(b.max_value));
+      std::size_t differing = 0;
+      for (std::size_t i = 0; i < fresh.size(); ++i)
+        differing += std::bit_cast<std::uint64_t>(resumed[i]) != std::bit_cast<std::uint64_t>(fresh[i]);
+      INFO("step " << step << ", kept " << a.kept << " of " << a.frozen);
+      REQUIRE(differing == 0);
+      kept_any += a.kept > 0;
+      fallbacks += a.kept == 0;
+      replays += a.kept > 0 && a.kept < a.frozen;
+    }
+  }
+  // The cases the comparison covers: most resumes keep values and march on; some fall back.
+  INFO("resumed " << kept_any << ", marched on after keeping " << replays << ", fell back " << fallbacks);
+  CHECK(kept_any > 200);
+  CHECK(replays > 150);
+  CHECK(fallbacks > 10);
+}
+
+TEST_CASE("fast_marching_resume: another source set or other options solve afresh", "[fmm]") {
+  grid gr{20, 20, std::vector<unsigned char>(400, 1), {{2, 2}}};
+  film::fmm_workspace<> ws(20, 20);
+  film::fmm_problem pb;
+  pb.traversable = film::make_view(gr.free.data(), 20, 20);
+  pb.sources = gr.sources;
+  film::fmm_options opt;
+  (void)film::fast_marching(pb, opt, ws);
+  gr.free[10 * 20 + 10] = 0;
+  // The same problem: values kept.
+  CHECK(film::fast_marching_resume(pb, opt, ws).kept > 0);
+  // Another source: a fresh solve (nothing kept), with its own values.
+  const std::vector<film::cell> other{{15, 15}};
+  pb.sources = other;
+  auto r = film::fast_marching_resume(pb, opt, ws);
+  CHECK(r.kept == 0);
+  CHECK(ws.value(15, 15) == 0.0);
+  CHECK(ws.value(2, 2) > 10.0);
+  // Another order: a fresh solve.
+  opt.order = 1;
+  r = film::fast_marching_resume(pb, opt, ws);
+  CHECK(r.kept == 0);
+  // A resume after a fresh solve of order 1 with the same options keeps values again.
+  CHECK(film::fast_marching_resume(pb, opt, ws).kept > 0);
+  // No source: no_source, as a fresh solve says, with every value +inf.
+  pb.sources = {};
+  r = film::fast_marching_resume(pb, opt, ws);
+  CHECK(r.status == film::fmm_status::no_source);
+  CHECK(r.kept == 0);
+  CHECK(std::isinf(ws.value(15, 15)));
+  CHECK(film::fast_marching_resume(pb, opt, ws).status == film::fmm_status::no_source);
+  // Bad input throws as fast_marching() does.
+  opt.dx = 0.0;
+  REQUIRE_THROWS_AS(film::fast_marching_resume(pb, opt, ws), std::invalid_argument);
+}

@@ -124,20 +124,21 @@ TEST_CASE("planning: the bounding-box goal map equals the whole-grid reference o
   }
 }
 
-TEST_CASE("planning: field reuse, skipped unreachable solves and the agent-level exit give the same decisions as fresh "
-          "solves on random episodes",
+TEST_CASE("planning: field reuse, resumed solves, skipped unreachable solves and the agent-level exit give the same "
+          "decisions as fresh solves on random episodes",
           "[planning][fast]") {
   const std::uint64_t seed = film::testing::test_seed(7);
   INFO("seed " << seed << " (FILM_TEST_SEED)");
   std::mt19937 gen(static_cast<std::mt19937::result_type>(seed));
-  std::size_t reuses = 0, solves = 0, skipped = 0;
+  std::size_t reuses = 0, solves = 0, skipped = 0, resumed = 0;
   for (int episode = 0; episode < 8; ++episode) {
     world wd(gen, 6 + gen() % 12);
     film::planning_config fast_cfg, slow_cfg;
     fast_cfg.reuse_distance_field = fast_cfg.skip_unreachable_solves = true;
-    slow_cfg.reuse_distance_field = slow_cfg.skip_unreachable_solves = false;
+    slow_cfg.reuse_distance_field = slow_cfg.skip_unreachable_solves = slow_cfg.resume_distance_field = false;
     slow_cfg.exit_at_agent_level = false;  // the 9 candidates (or the window) as queries
     REQUIRE(fast_cfg.exit_at_agent_level);
+    REQUIRE(fast_cfg.resume_distance_field);
     // FILM's 9 candidates, and the whole window read by film+'s fallback.
     fast_cfg.stg_window_fallback = slow_cfg.stg_window_fallback = episode % 4 == 3;
     fast_cfg.turn_on_blocked_diagonal = slow_cfg.turn_on_blocked_diagonal = episode % 2 == 1;
@@ -200,12 +201,15 @@ TEST_CASE("planning: field reuse, skipped unreachable solves and the agent-level
     reuses += fast.field_reuses();
     solves += fast.fmm_solves();
     skipped += fast.skipped_solves();
+    resumed += fast.resumed_solves();
     REQUIRE(slow.field_reuses() == 0);
     REQUIRE(slow.skipped_solves() == 0);
+    REQUIRE(slow.resumed_solves() == 0);
   }
   // The fast path must actually run, and fresh solves must still happen after changes.
-  INFO("reuses " << reuses << ", solves " << solves << ", skipped " << skipped);
+  INFO("reuses " << reuses << ", solves " << solves << ", skipped " << skipped << ", resumed " << resumed);
   CHECK(reuses > 50);
+  CHECK(resumed > 20);
   CHECK(skipped > 0);  // the skip path ran (the decisions above are identical either way)
   CHECK(solves > 50);
 }

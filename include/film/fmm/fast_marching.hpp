@@ -10,6 +10,7 @@
 /// agree with scikit-fmm to rounding; tests/fmm/skfmm_oracle.py checks this on real floor plans.
 #pragma once
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstddef>
@@ -19,6 +20,7 @@
 #include <emmintrin.h>
 #endif
 #include <limits>
+#include <optional>
 #include <span>
 
 #include <film/config.hpp>
@@ -102,6 +104,9 @@ struct fmm_result {
   std::size_t unreached = 0;  ///< traversable cells left at +inf (unreachable, or beyond an early exit/cap)
   std::size_t blocked = 0;    ///< blocked cells (+inf)
   double max_value = 0.0;     ///< largest |value| among frozen cells (FILM fills unreachable cells with this + 1)
+  /// Cells whose values fast_marching_resume() kept from the workspace's previous solve (0: the
+  /// march started from the sources).
+  std::size_t kept = 0;
 };
 
 namespace detail {
@@ -256,7 +261,9 @@ struct fmm_marcher {
         }
       }
       bool done = false;
+      if constexpr (Queue::exact) ++ws.groups_;  // the freezing order, for fast_marching_resume()
       for (std::uint32_t g : ws.group_) {
+        if constexpr (Queue::exact) ws.order_[g] = ws.groups_;
         const double vg = std::fabs(ws.dist_[g]);
         if (vg > max_value) max_value = vg;
         if (ws.query_[g] != 0 && --queries_left == 0) done = true;
@@ -590,6 +597,54 @@ struct fmm_core {
     return fmm_status::complete;
   }
 
+/// Marks the traversable query cells (each once); returns how many.
+static std::size_t mark_queries(const fmm_problem& pb, fmm_workspace<Queue>& ws) noexcept {
+  std::size_t n = 0;
+  for (const cell& c : pb.queries) {
+    const std::size_t p = ws.index(static_cast<std::size_t>(c.row), static_cast<std::size_t>(c.col));
+    if (ws.state_[p] == fmm_mask || ws.query_[p] != 0) continue;
+    ws.query_[p] = 1;
+    ++n;
+  }
+  return n;
+}
+/// Clears the query marks (they are 0 outside a solve).
+static void clear_queries(const fmm_problem& pb, fmm_workspace<Queue>& ws) noexcept {
+  for (const cell& c : pb.queries) ws.query_[ws.index(static_cast<std::size_t>(c.row), static_cast<std::size_t>(c.col))] = 0;
+}
+
+/// The march from the band in the queue (run(), resume()): queries already frozen (sources, or
+/// cells kept by a resume) count as done; with complete_query_level and every query done, the
+/// march goes on up to their level. `max_value` holds the largest frozen |value| so far.
+template <int Order, bool Speed>
+static fmm_status march_from_band(fmm_marcher<Queue, Order, Speed>& m, const fmm_problem& pb, const fmm_options& opt,
+                                  std::size_t& frozen, std::size_t queries_left, double& max_value) {
+  auto& ws = m.ws;
+  const std::uint8_t* FILM_RESTRICT st = ws.state_.data();
+  const double* FILM_RESTRICT dist = ws.dist_.data();
+  std::size_t already = 0;
+  double already_level = 0.0;  // the largest |value| among them
+  for (const cell& c : pb.queries) {
+    const std::size_t p = ws.index(static_cast<std::size_t>(c.row), static_cast<std::size_t>(c.col));
+    if (ws.query_[p] == 1 && st[p] == fmm_frozen) {
+      ws.query_[p] = 2;  // counted once
+      ++already;
+      already_level = std::max(already_level, std::fabs(dist[p]));
+    }
+  }
+  if (queries_left > 0 && already == queries_left && opt.complete_query_level) {
+    m.level = already_level;  // every query is already final: march up to their level
+    queries_left = already = 0;
+  }
+  if (queries_left > 0 && already == queries_left) return fmm_status::queries_frozen;
+  if constexpr (!Queue::exact && !Speed && requires(Queue& qq) { qq.commit(qq.cursor()); }) {
+    if (pb.phi.data == nullptr && !opt.skfmm_rule)
+      return opt.heuristic ? fast_march<Order, true>(m, frozen, queries_left - already, max_value)
+                           : fast_march<Order, false>(m, frozen, queries_left - already, max_value);
+  }
+  return m.march(frozen, queries_left - already, max_value);
+}
+
 template <int Order, bool Speed>
 static fmm_result run(const fmm_problem& pb, const fmm_options& opt, fmm_workspace<Queue>& ws, double min_speed,
                    double max_speed, std::size_t blocked) {
@@ -602,6 +657,7 @@ static fmm_result run(const fmm_problem& pb, const fmm_options& opt, fmm_workspa
   std::size_t frozen = 0;
 
   // Sources / phi front.
+  ws.groups_ = 0;
   if (pb.phi.data == nullptr) {
     for (const cell& c : pb.sources) {
       const std::size_t p = ws.index(static_cast<std::size_t>(c.row), static_cast<std::size_t>(c.col));
@@ -613,7 +669,9 @@ static fmm_result run(const fmm_problem& pb, const fmm_options& opt, fmm_workspa
       if (st[p] != fmm_frozen) ++frozen;
       st[p] = fmm_frozen;
       dist[p] = 0.0;
+      if constexpr (Queue::exact) ws.order_[p] = 0;
     }
+    ws.source_cells_ = frozen;  // distinct source cells (fast_marching_resume() checks its sources against it)
   } else {
     const auto& phi = pb.phi;
     for (std::size_t r = 0; r < rows; ++r)
@@ -663,13 +721,7 @@ static fmm_result run(const fmm_problem& pb, const fmm_options& opt, fmm_workspa
   }
 
   // Queries.
-  std::size_t queries_left = 0;
-  for (const cell& c : pb.queries) {
-    const std::size_t p = ws.index(static_cast<std::size_t>(c.row), static_cast<std::size_t>(c.col));
-    if (st[p] == fmm_mask || ws.query_[p] != 0) continue;
-    ws.query_[p] = 1;
-    ++queries_left;
-  }
+  std::size_t queries_left = mark_queries(pb, ws);
   if (opt.heuristic) {
     m.h_scale = opt.heuristic_weight * opt.dx / max_speed;
     m.q_rmin = m.q_cmin = std::numeric_limits<std::int64_t>::max();
@@ -714,46 +766,22 @@ static fmm_result run(const fmm_problem& pb, const fmm_options& opt, fmm_workspa
         for (std::size_t c = 0; c < cols; ++c) seed_band(ws.index(r, c));
     }
     double max_value = 0.0;
-    // Queries that are sources are already final.
-    std::size_t already = 0;
-    double already_level = 0.0;  // the largest |value| among them
-    for (const cell& c : pb.queries) {
-      const std::size_t p = ws.index(static_cast<std::size_t>(c.row), static_cast<std::size_t>(c.col));
-      if (ws.query_[p] == 1 && st[p] == fmm_frozen) {
-        ws.query_[p] = 2;  // counted once
-        ++already;
-        already_level = std::max(already_level, std::fabs(dist[p]));
-      }
-    }
-    if (queries_left > 0 && already == queries_left && opt.complete_query_level) {
-      m.level = already_level;  // every query is a source or on the initial front: march up to their level
-      queries_left = already = 0;
-    }
-    if (queries_left > 0 && already == queries_left) {
-      res.status = fmm_status::queries_frozen;
-    } else if constexpr (!Queue::exact && !Speed && requires(Queue& qq) { qq.commit(qq.cursor()); }) {
-      res.status = pb.phi.data == nullptr && !opt.skfmm_rule
-                       ? (opt.heuristic ? fast_march<Order, true>(m, frozen, queries_left - already, max_value)
-                                        : fast_march<Order, false>(m, frozen, queries_left - already, max_value))
-                       : m.march(frozen, queries_left - already, max_value);
-    } else {
-      res.status = m.march(frozen, queries_left - already, max_value);
-    }
+    res.status = march_from_band(m, pb, opt, frozen, queries_left, max_value);
     res.max_value = max_value;
   }
 
   // Clear the query marks; the counts follow from the set-up pass and the march (no pass over
   // the grid, so an early exit costs only the cells it touched plus the mask pass).
-  for (const cell& c : pb.queries)
-    ws.query_[ws.index(static_cast<std::size_t>(c.row), static_cast<std::size_t>(c.col))] = 0;
+  clear_queries(pb, ws);
   res.frozen = frozen;
   res.blocked = blocked;
   res.unreached = rows * cols - blocked - frozen;
   return res;
 }
 
-static fmm_result solve(const fmm_problem& problem, const fmm_options& options, fmm_workspace<Queue>& ws,
-                         strided_view<double, 2> out) {
+/// The argument checks of a solve (every one throws std::invalid_argument naming the argument).
+static void check(const fmm_problem& problem, const fmm_options& options, const fmm_workspace<Queue>& ws,
+                  strided_view<double, 2> out) {
   const std::size_t rows = ws.rows(), cols = ws.cols();
   detail::require(rows > 0, "film::fast_marching(): the workspace is empty (construct it with rows, cols)");
   detail::require(options.order == 1 || options.order == 2, "film::fast_marching(): options.order ", options.order,
@@ -780,7 +808,13 @@ static fmm_result solve(const fmm_problem& problem, const fmm_options& options, 
   if (problem.speed.data != nullptr) detail::require_shape(problem.speed, "speed", rows, cols);
   if (problem.phi.data != nullptr) detail::require_shape(problem.phi, "phi", rows, cols);
   if (out.data != nullptr) detail::require_shape(out, "out", rows, cols);
+}
 
+static fmm_result solve(const fmm_problem& problem, const fmm_options& options, fmm_workspace<Queue>& ws,
+                         strided_view<double, 2> out) {
+  check(problem, options, ws, out);
+  const std::size_t rows = ws.rows(), cols = ws.cols();
+  ws.last_ = {};
   // Cell states from the mask (and speed); the padding border stays blocked.
   std::uint8_t* FILM_RESTRICT st = ws.state_.data();
   const bool speed = problem.speed.data != nullptr;
@@ -844,7 +878,17 @@ static fmm_result solve(const fmm_problem& problem, const fmm_options& options, 
   else
     res = speed ? run<2, true>(problem, options, ws, min_speed, max_speed, blocked)
                 : run<2, false>(problem, options, ws, min_speed, max_speed, blocked);
+  if (problem.phi.data == nullptr && !speed && !options.heuristic)
+    ws.last_ = {true, options.order, options.dx, options.max_distance, options.unblock_sources, options.skfmm_rule,
+                ws.source_cells_};
+  copy_out(ws, out);
+  return res;
+}
 
+/// out[r, c] = the workspace's value (frozen) or +inf, for a non-empty `out`.
+static void copy_out(const fmm_workspace<Queue>& ws, strided_view<double, 2> out) {
+  const std::size_t rows = ws.rows(), cols = ws.cols();
+  const std::uint8_t* FILM_RESTRICT st = ws.state_.data();
   if (out.data != nullptr) {
     constexpr double inf = std::numeric_limits<double>::infinity();
     for (std::size_t r = 0; r < rows; ++r) {
@@ -861,6 +905,180 @@ static fmm_result solve(const fmm_problem& problem, const fmm_options& options, 
       }
     }
   }
+}
+
+/// fast_marching_resume(): see there. Exact queue only: the cells keep the group in which they
+/// froze (fmm_workspace::order_), and the kept part of the march is cut by that order, not by value
+/// (rounding lets an update give a cell a value an ulp below a group that froze before it).
+static fmm_result resume(const fmm_problem& problem, const fmm_options& options, fmm_workspace<Queue>& ws,
+                         strided_view<double, 2> out) {
+  static_assert(Queue::exact, "film::fast_marching_resume() needs the exact queue (binary_heap_queue)");
+  check(problem, options, ws, out);
+  const auto& last = ws.last_;
+  if (!last.resumable || problem.traversable.data == nullptr || problem.traversable.strides[1] != 1 ||
+      problem.phi.data != nullptr || problem.speed.data != nullptr || options.heuristic || options.order != last.order ||
+      options.dx != last.dx || options.max_distance != last.max_distance ||
+      options.unblock_sources != last.unblock_sources || options.skfmm_rule != last.skfmm_rule)
+    return solve(problem, options, ws, out);
+  const std::size_t rows = ws.rows(), cols = ws.cols();
+  const auto stride = static_cast<std::ptrdiff_t>(ws.stride_);
+  const std::uint8_t* FILM_RESTRICT st = ws.state_.data();
+  const double* FILM_RESTRICT dist = ws.dist_.data();
+  const std::uint32_t* FILM_RESTRICT order = ws.order_.data();
+  // The sources must be the last solve's: frozen at 0, as many distinct cells as it froze (query
+  // marks as scratch).
+  std::size_t distinct = 0;
+  bool same_sources = true;
+  for (const cell& c : problem.sources) {
+    const std::size_t p = ws.index(static_cast<std::size_t>(c.row), static_cast<std::size_t>(c.col));
+    if (st[p] != fmm_frozen || dist[p] != 0.0) {
+      same_sources = false;
+      break;
+    }
+    distinct += ws.query_[p] == 0;
+    ws.query_[p] = 1;
+  }
+  for (const cell& c : problem.sources)
+    ws.query_[ws.index(static_cast<std::size_t>(c.row), static_cast<std::size_t>(c.col))] = 0;
+  if (!same_sources || distinct == 0 || distinct != last.source_cells) return solve(problem, options, ws, out);
+  // The cells whose traversability changed, and the first group that froze a cell within 2 cells
+  // (Chebyshev) of one: a march from the same sources on the new mask repeats the last one up to
+  // that group (the update of a cell reads its neighbours up to 2 cells away along the axes), so
+  // every cell frozen before it keeps its value.
+  std::uint32_t cut = std::numeric_limits<std::uint32_t>::max();
+  for (std::size_t r = 0; r < rows; ++r) {
+    const std::uint8_t* FILM_RESTRICT m =
+        problem.traversable.data + static_cast<std::ptrdiff_t>(r) * problem.traversable.strides[0];
+    const std::uint8_t* FILM_RESTRICT s = st + ws.index(r, 0);
+    unsigned any = 0;  // was blocked == is traversable now, for some cell (vectorised)
+    for (std::size_t c = 0; c < cols; ++c) any |= static_cast<unsigned>((s[c] == fmm_mask) == (m[c] != 0));
+    if (any == 0) continue;
+    for (std::size_t c = 0; c < cols; ++c) {
+      if ((s[c] == fmm_mask) != (m[c] != 0)) continue;
+      const std::size_t p = ws.index(r, c);
+      if (options.unblock_sources && st[p] == fmm_frozen && dist[p] == 0.0) continue;  // a source: traversable in both
+      for (std::ptrdiff_t dr = -2; dr <= 2; ++dr)
+        for (std::ptrdiff_t dc = -2; dc <= 2; ++dc) {
+          const auto q = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(p) + dr * stride + dc);
+          if (st[q] == fmm_frozen && order[q] < cut) cut = order[q];
+        }
+    }
+  }
+  if (cut == 0) return solve(problem, options, ws, out);
+  const std::optional<fmm_result> res =
+      options.order == 1 ? resume_march<1>(problem, options, ws, cut) : resume_march<2>(problem, options, ws, cut);
+  if (!res) return solve(problem, options, ws, out);
+  copy_out(ws, out);
+  return *res;
+}
+
+/// The march of resume() from the cells that froze before group `cut`; nullopt if the band cannot
+/// be rebuilt (then the workspace must be solved afresh).
+template <int Order>
+static std::optional<fmm_result> resume_march(const fmm_problem& problem, const fmm_options& options,
+                                              fmm_workspace<Queue>& ws, std::uint32_t cut) {
+  const std::size_t rows = ws.rows(), cols = ws.cols();
+  const auto stride = static_cast<std::ptrdiff_t>(ws.stride_);
+  std::uint8_t* FILM_RESTRICT st = ws.state_.data();
+  double* FILM_RESTRICT dist = ws.dist_.data();
+  const std::uint32_t* FILM_RESTRICT order = ws.order_.data();
+  const auto mask_row = [&](std::size_t r) {
+    return problem.traversable.data + static_cast<std::ptrdiff_t>(r) * problem.traversable.strides[0];
+  };
+  fmm_marcher<Queue, Order, false> m{ws, options, 1.0 / options.dx / options.dx, false, false, options.skfmm_rule};
+  // When every query that is traversable now froze before the cut, an early exit stops at the
+  // group that froze the last of them: keep the groups before it (and the sources), and the march
+  // freezes that group again.
+  if (!problem.queries.empty()) {
+    bool all_kept = true;
+    std::size_t counted = 0;
+    std::uint32_t last_group = 0;
+    for (const cell& c : problem.queries) {
+      const auto r = static_cast<std::size_t>(c.row), cc = static_cast<std::size_t>(c.col);
+      const std::size_t p = ws.index(r, cc);
+      const bool source = options.unblock_sources && st[p] == fmm_frozen && dist[p] == 0.0;
+      if (mask_row(r)[cc] == 0 && !source) continue;  // blocked now: not a query
+      ++counted;
+      if (st[p] == fmm_frozen && order[p] < cut)
+        last_group = std::max(last_group, order[p]);
+      else
+        all_kept = false;
+    }
+    if (counted > 0 && all_kept) cut = std::max<std::uint32_t>(last_group, 1);
+  }
+  // Keep those cells (the sources have group 0); every other cell takes its state from the new mask.
+  std::size_t kept = 0, blocked = 0;
+  double max_value = 0.0;
+  std::uint32_t groups = 0;
+  std::size_t kept_rows_begin = rows, kept_rows_end = 0;
+  for (std::size_t r = 0; r < rows; ++r) {
+    const std::uint8_t* FILM_RESTRICT mr = mask_row(r);
+    const std::size_t p0 = ws.index(r, 0);
+    std::uint8_t* FILM_RESTRICT s = st + p0;
+    const double* FILM_RESTRICT d = dist + p0;
+    const std::uint32_t* FILM_RESTRICT o = order + p0;
+    std::size_t row_kept = 0, row_blocked = 0;
+    for (std::size_t c = 0; c < cols; ++c) {
+      const bool keep = s[c] == fmm_frozen && o[c] < cut;
+      row_kept += keep;
+      row_blocked += !keep && mr[c] == 0;
+      s[c] = keep ? fmm_frozen : (mr[c] != 0 ? fmm_far : fmm_mask);
+    }
+    blocked += row_blocked;
+    if (row_kept == 0) continue;
+    kept += row_kept;
+    kept_rows_begin = std::min(kept_rows_begin, r);
+    kept_rows_end = r + 1;
+    for (std::size_t c = 0; c < cols; ++c)
+      if (s[c] == fmm_frozen) {
+        max_value = std::max(max_value, std::fabs(d[c]));
+        groups = std::max(groups, o[c]);
+      }
+  }
+  ws.groups_ = groups;
+  // The band as the fresh march has it before group `cut`: every cell next to a kept one, with
+  // update() from the kept cells. (The march keeps a cell's previous value when an update has no
+  // real root, so the band's value is its last update that had one; with unit speed a cell next
+  // to a frozen one always has a root — one axis always does, and two frozen neighbours of a cell
+  // that froze after both differ by less than the √2·h that would leave none — so this is a
+  // safety net: the resume gives up and a full solve follows.)
+  ws.queue_.reset(ws.state_.size(), options.dx);
+  const std::size_t band_begin = kept_rows_begin == 0 ? 0 : kept_rows_begin - 1;
+  const std::size_t band_end = std::min(rows, kept_rows_end + 1);
+  for (std::size_t r = band_begin; r < band_end; ++r) {
+    const std::size_t p0 = ws.index(r, 0);
+    const std::uint8_t* FILM_RESTRICT s = st + p0;
+    unsigned any = 0;  // a far cell next to a frozen one in this row (vectorised)
+    for (std::size_t c = 0; c < cols; ++c) {
+      const std::ptrdiff_t i = static_cast<std::ptrdiff_t>(c);
+      const bool next = s[i - 1] == fmm_frozen || s[i + 1] == fmm_frozen || s[i - stride] == fmm_frozen ||
+                        s[i + stride] == fmm_frozen;
+      any |= static_cast<unsigned>(s[i] == fmm_far && next);
+    }
+    if (any == 0) continue;
+    for (std::size_t c = 0; c < cols; ++c) {
+      const std::ptrdiff_t i = static_cast<std::ptrdiff_t>(c);
+      if (s[i] != fmm_far || !(s[i - 1] == fmm_frozen || s[i + 1] == fmm_frozen || s[i - stride] == fmm_frozen ||
+                               s[i + stride] == fmm_frozen))
+        continue;
+      const std::size_t p = p0 + c;
+      const double v = m.update(p);
+      if (v == 0.0) return std::nullopt;
+      st[p] = fmm_narrow;
+      dist[p] = v;
+      ws.queue_.push(static_cast<std::uint32_t>(p), std::fabs(v));
+    }
+  }
+  const std::size_t queries_left = mark_queries(problem, ws);
+  std::size_t frozen = kept;
+  fmm_result res;
+  res.status = march_from_band(m, problem, options, frozen, queries_left, max_value);
+  res.max_value = max_value;
+  clear_queries(problem, ws);
+  res.frozen = frozen;
+  res.kept = kept;
+  res.blocked = blocked;
+  res.unreached = rows * cols - blocked - frozen;
   return res;
 }
 };
@@ -886,6 +1104,24 @@ template <class Queue>
 fmm_result fast_marching(const fmm_problem& problem, const fmm_options& options, fmm_workspace<Queue>& ws,
                          strided_view<double, 2> out = {}) {
   return detail::fmm_core<Queue>::solve(problem, options, ws, out);
+}
+
+/// The same result as `fast_marching(problem, options, ws, out)`, bit for bit, computed from the
+/// solve the workspace holds when that was a solve of the same sources with the same options on a
+/// traversable mask that differs in some cells: the values below the lowest value frozen within 2
+/// cells of a changed cell are kept, and the march goes on from there in the new mask. An agent
+/// whose map changes near it while its target stays (FILM re-plans at every decision) re-marches
+/// only the part of the field beyond what changed. Falls back to a full solve when the workspace
+/// holds no such solve (another source set or options, a phi, speed or heuristic solve, or a change
+/// next to a source). `fmm_result::kept` counts the values kept.
+/// Exact queue only (`binary_heap_queue`: a compile-time error otherwise); unit speed, sources.
+/// @throws std::invalid_argument as fast_marching().
+/// Complexity: one pass over the grid (changed cells, states, band) plus the march of the cells
+/// not kept; allocates nothing after the first solve on a workspace of this size.
+template <class Queue>
+fmm_result fast_marching_resume(const fmm_problem& problem, const fmm_options& options, fmm_workspace<Queue>& ws,
+                                strided_view<double, 2> out = {}) {
+  return detail::fmm_core<Queue>::resume(problem, options, ws, out);
 }
 
 FILM_END_NAMESPACE

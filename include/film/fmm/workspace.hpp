@@ -75,9 +75,11 @@ class fmm_workspace {
       negative_.resize(n, 0);
       query_.resize(n, 0);
       group_.reserve(n);
+      if constexpr (Queue::exact) order_.resize(n);
     }
     std::fill(state_.begin(), state_.begin() + static_cast<std::ptrdiff_t>(n), detail::fmm_mask);
     queue_.reset(n, 1.0);
+    last_ = {};
   }
 
   /// Number of grid rows.
@@ -123,7 +125,19 @@ class fmm_workspace {
   std::vector<std::uint8_t> query_;     // 1 at query cells during a solve, 0 otherwise
   std::vector<double> inv_speed2_;      // 1 / speed^2 (only sized when a speed field is used)
   std::vector<std::uint32_t> group_;    // cells frozen together (equal keys)
+  std::vector<std::uint32_t> order_;    // exact queue: the group in which a frozen cell froze (0 = sources)
+  std::uint32_t groups_ = 0;            // exact queue: groups frozen so far in this solve
   Queue queue_;
+  // What the last solve was, for fast_marching_resume(): it resumes only a solve from sources (no
+  // phi, no speed, no heuristic) with the same options and the same sources (frozen at 0, as many).
+  struct last_solve {
+    bool resumable = false;
+    int order = 0;
+    double dx = 0.0, max_distance = 0.0;
+    bool unblock_sources = false, skfmm_rule = false;
+    std::size_t source_cells = 0;  // distinct source cells it froze at 0
+  } last_;
+  std::size_t source_cells_ = 0;  // the current solve's distinct source cells
 };
 
 FILM_END_NAMESPACE

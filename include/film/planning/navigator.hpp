@@ -257,6 +257,9 @@ class navigator {
   [[nodiscard]] std::size_t field_reuses() const noexcept { return reuses_; }
   /// Solves of the dilation fallback skipped as unreachable (`planning_config::skip_unreachable_solves`).
   [[nodiscard]] std::size_t skipped_solves() const noexcept { return skipped_; }
+  /// Solves (counted in fmm_solves()) that resumed the previous one and kept some of its values
+  /// (`planning_config::resume_distance_field`).
+  [[nodiscard]] std::size_t resumed_solves() const noexcept { return resumes_; }
 
  private:
   // A blocked MoveAhead: the agent's cell and its heading in whole degrees in [0, 360).
@@ -410,7 +413,16 @@ class navigator {
     opt.order = cfg_.fmm_order;
     opt.unblock_sources = true;  // FILM's phi[goal] = 0 unmasks goal cells (§2.5)
     opt.complete_query_level = at_level;
-    last_ = fast_marching(pb, opt, ws_);
+    // planning_config::resume_distance_field: a resume costs two or three passes over the grid
+    // (about 40 µs at 242², docs/fmm.md "Resuming a solve"), more than a fresh march that freezes
+    // a few thousand cells; the last solve's size stands for this one's.
+    if constexpr (Queue::exact) {
+      const bool resume = cfg_.resume_distance_field && last_.frozen >= prow_ * pcol_ / 32;
+      last_ = resume ? fast_marching_resume(pb, opt, ws_) : fast_marching(pb, opt, ws_);
+    } else {
+      last_ = fast_marching(pb, opt, ws_);
+    }
+    if (last_.kept > 0) ++resumes_;
     ++solves_;
     // What the field in ws_ was computed on (field_reusable() compares the next problem with it).
     field_trav_ = trav_;
@@ -528,7 +540,7 @@ class navigator {
   std::vector<std::uint8_t> field_trav_, field_target_;  // what the field in ws_ was solved on
   bool field_valid_ = false;
   bool field_complete_ = false;  // the field in ws_ is a complete march (no early exit)
-  std::size_t solves_ = 0, reuses_ = 0, skipped_ = 0;
+  std::size_t solves_ = 0, reuses_ = 0, skipped_ = 0, resumes_ = 0;
   std::vector<std::uint8_t> region_mark_;  // mark_agent_region()
   std::size_t degree_ = 0;
   std::size_t square_ = 0;  // planning_config::square_goal_fallback: the square's half-width (0 = FILM's cross)

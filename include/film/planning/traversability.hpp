@@ -57,6 +57,12 @@ struct planning_config {
   /// at or below the candidates' largest distance (FMM values up to a level depend only on cells up
   /// to that level). tests/planning compares decisions with and without it on random episodes.
   bool reuse_distance_field = true;
+  /// Not a FILM rule, a speed-up with identical decisions (on by default): when the field cannot be
+  /// reused, the solve resumes the last one (`fast_marching_resume()`: the values frozen before the
+  /// first cell within 2 cells of a changed one are kept, and the march goes on from there) instead of
+  /// starting from the target. Same values bit for bit; what an agent whose map grows near it saves
+  /// is the part of the field between the target and the changes. Needs the exact queue.
+  bool resume_distance_field = true;
   /// Not a FILM rule, a speed-up with identical decisions (on by default): the FMM solve's only query
   /// is the agent's cell, with `fmm_options::complete_query_level`, instead of the 9 short-term-goal
   /// candidates (or the whole window with stg_window_fallback). §2.5 compares each candidate with the
