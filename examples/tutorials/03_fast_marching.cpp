@@ -1,5 +1,6 @@
 // Tutorial 03 — fast marching: the geodesic distance field FILM plans on (FILM_SPEC §2.5), around a
-// wall with a door, then the same query with an early exit. docs/tutorials/03_fast_marching.md.
+// wall with a door, then the same query with an early exit, and a re-plan that resumes the last
+// solve after the map changed. docs/tutorials/03_fast_marching.md.
 #include <film/fmm/fast_marching.hpp>
 
 #include <cmath>
@@ -40,7 +41,21 @@ int main() {
               early.status == film::fmm_status::queries_frozen ? "queries_frozen" : "other", early.frozen,
               full.frozen, ws.value(film::cell{10, 20}));
 
-  // 4. Bad input is an exception naming the argument and the value.
+  // 4. The map grows as the agent explores; the target stays. fast_marching_resume() keeps the values
+  // the change cannot reach (those frozen before the first cell within 2 cells of a changed one) and
+  // marches on from there: the same field as a fresh solve, bit for bit.
+  pb.queries = {};
+  (void)film::fast_marching(pb, opt, ws, {});
+  for (std::size_t r = 40; r < 43; ++r)
+    for (std::size_t c = 44; c < 47; ++c) free_cells[r * N + c] = 0;  // a newly seen box behind the wall
+  const film::fmm_result resumed = film::fast_marching_resume(pb, opt, ws, film::make_view(dist.data(), N, N));
+  film::fmm_workspace<> fresh_ws(N, N);
+  std::vector<double> fresh(N * N);
+  (void)film::fast_marching(pb, opt, fresh_ws, film::make_view(fresh.data(), N, N));
+  std::printf("resumed after a box appeared: %zu of %zu values kept, the same field as a fresh solve: %s\n",
+              resumed.kept, resumed.frozen, dist == fresh ? "yes" : "no");
+
+  // 5. Bad input is an exception naming the argument and the value.
   try {
     film::fmm_options bad;
     bad.order = 3;
