@@ -22,6 +22,7 @@
 #include <limits>
 #include <optional>
 #include <span>
+#include <utility>
 
 #include <film/config.hpp>
 #include <film/core/errors.hpp>
@@ -263,7 +264,11 @@ struct fmm_marcher {
       bool done = false;
       if constexpr (Queue::exact) ++ws.groups_;  // the freezing order, for fast_marching_resume()
       for (std::uint32_t g : ws.group_) {
-        if constexpr (Queue::exact) ws.order_[g] = ws.groups_;
+        if constexpr (Queue::exact) {
+          ws.order_[g] = ws.groups_;
+          ws.frozen_lo_ = g < ws.frozen_lo_ ? g : ws.frozen_lo_;  // the rows fast_marching_resume() visits
+          ws.frozen_hi_ = g > ws.frozen_hi_ ? g : ws.frozen_hi_;
+        }
         const double vg = std::fabs(ws.dist_[g]);
         if (vg > max_value) max_value = vg;
         if (ws.query_[g] != 0 && --queries_left == 0) done = true;
@@ -658,6 +663,8 @@ static fmm_result run(const fmm_problem& pb, const fmm_options& opt, fmm_workspa
 
   // Sources / phi front.
   ws.groups_ = 0;
+  ws.frozen_lo_ = ws.state_.size();
+  ws.frozen_hi_ = 0;
   if (pb.phi.data == nullptr) {
     for (const cell& c : pb.sources) {
       const std::size_t p = ws.index(static_cast<std::size_t>(c.row), static_cast<std::size_t>(c.col));
@@ -669,7 +676,11 @@ static fmm_result run(const fmm_problem& pb, const fmm_options& opt, fmm_workspa
       if (st[p] != fmm_frozen) ++frozen;
       st[p] = fmm_frozen;
       dist[p] = 0.0;
-      if constexpr (Queue::exact) ws.order_[p] = 0;
+      if constexpr (Queue::exact) {
+        ws.order_[p] = 0;
+        ws.frozen_lo_ = std::min(ws.frozen_lo_, p);
+        ws.frozen_hi_ = std::max(ws.frozen_hi_, p);
+      }
     }
     ws.source_cells_ = frozen;  // distinct source cells (fast_marching_resume() checks its sources against it)
   } else {
@@ -907,6 +918,12 @@ static void copy_out(const fmm_workspace<Queue>& ws, strided_view<double, 2> out
   }
 }
 
+/// The grid rows [begin, end) holding the exact march's frozen cells (fmm_workspace::frozen_lo_/hi_).
+static std::pair<std::size_t, std::size_t> frozen_rows(const fmm_workspace<Queue>& ws) noexcept {
+  if (ws.frozen_lo_ > ws.frozen_hi_) return {0, 0};
+  return {ws.frozen_lo_ / ws.stride_ - fmm_border, ws.frozen_hi_ / ws.stride_ - fmm_border + 1};
+}
+
 /// fast_marching_resume(): see there. Exact queue only: the cells keep the group in which they
 /// froze (fmm_workspace::order_), and the kept part of the march is cut by that order, not by value
 /// (rounding lets an update give a cell a value an ulp below a group that froze before it).
@@ -945,8 +962,10 @@ static fmm_result resume(const fmm_problem& problem, const fmm_options& options,
   // (Chebyshev) of one: a march from the same sources on the new mask repeats the last one up to
   // that group (the update of a cell reads its neighbours up to 2 cells away along the axes), so
   // every cell frozen before it keeps its value.
+  // Only rows within 2 of the last solve's frozen rows can hold such a cell.
   std::uint32_t cut = std::numeric_limits<std::uint32_t>::max();
-  for (std::size_t r = 0; r < rows; ++r) {
+  const auto [frozen_begin, frozen_end] = frozen_rows(ws);
+  for (std::size_t r = frozen_begin < 2 ? 0 : frozen_begin - 2; r < std::min(rows, frozen_end + 2); ++r) {
     const std::uint8_t* FILM_RESTRICT m =
         problem.traversable.data + static_cast<std::ptrdiff_t>(r) * problem.traversable.strides[0];
     const std::uint8_t* FILM_RESTRICT s = st + ws.index(r, 0);
@@ -1006,14 +1025,20 @@ static std::optional<fmm_result> resume_march(const fmm_problem& problem, const 
     }
     if (counted > 0 && all_kept) cut = std::max<std::uint32_t>(last_group, 1);
   }
-  // Keep those cells (the sources have group 0); every other cell takes its state from the new mask.
+  // Keep those cells (the sources have group 0); every other cell takes its state from the new mask
+  // (rows without a frozen cell in one vectorised pass).
   std::size_t kept = 0, blocked = 0;
   double max_value = 0.0;
   std::uint32_t groups = 0;
   std::size_t kept_rows_begin = rows, kept_rows_end = 0;
+  const auto [frozen_begin, frozen_end] = frozen_rows(ws);
   for (std::size_t r = 0; r < rows; ++r) {
     const std::uint8_t* FILM_RESTRICT mr = mask_row(r);
     const std::size_t p0 = ws.index(r, 0);
+    if (r < frozen_begin || r >= frozen_end) {
+      blocked += mask_states(mr, st + p0, cols);
+      continue;
+    }
     std::uint8_t* FILM_RESTRICT s = st + p0;
     const double* FILM_RESTRICT d = dist + p0;
     const std::uint32_t* FILM_RESTRICT o = order + p0;
@@ -1036,6 +1061,8 @@ static std::optional<fmm_result> resume_march(const fmm_problem& problem, const 
       }
   }
   ws.groups_ = groups;
+  ws.frozen_lo_ = ws.index(kept_rows_begin, 0);  // the kept rows (the sources are kept: never empty)
+  ws.frozen_hi_ = ws.index(kept_rows_end - 1, cols - 1);
   // The band as the fresh march has it before group `cut`: every cell next to a kept one, with
   // update() from the kept cells. (The march keeps a cell's previous value when an update has no
   // real root, so the band's value is its last update that had one; with unit speed a cell next

@@ -127,6 +127,7 @@ class fmm_workspace {
   std::vector<std::uint32_t> group_;    // cells frozen together (equal keys)
   std::vector<std::uint32_t> order_;    // exact queue: the group in which a frozen cell froze (0 = sources)
   std::uint32_t groups_ = 0;            // exact queue: groups frozen so far in this solve
+  std::size_t frozen_lo_ = 0, frozen_hi_ = 0;  // exact queue: lowest / highest padded index frozen (lo > hi: none)
   Queue queue_;
   // What the last solve was, for fast_marching_resume(): it resumes only a solve from sources (no
   // phi, no speed, no heuristic) with the same options and the same sources (frozen at 0, as many).

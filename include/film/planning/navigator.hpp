@@ -413,9 +413,9 @@ class navigator {
     opt.order = cfg_.fmm_order;
     opt.unblock_sources = true;  // FILM's phi[goal] = 0 unmasks goal cells (§2.5)
     opt.complete_query_level = at_level;
-    // planning_config::resume_distance_field: a resume costs two or three passes over the grid
-    // (about 40 µs at 242², docs/fmm.md "Resuming a solve"), more than a fresh march that freezes
-    // a few thousand cells; the last solve's size stands for this one's.
+    // planning_config::resume_distance_field: a resume costs passes over the rows the last solve
+    // froze (about 10 µs more than a fresh march of ~900 cells at 242², docs/fmm.md "Resuming a
+    // solve"), so it pays after solves of a few thousand cells; the last solve's size stands for this one's.
     if constexpr (Queue::exact) {
       const bool resume = cfg_.resume_distance_field && last_.frozen >= prow_ * pcol_ / 32;
       last_ = resume ? fast_marching_resume(pb, opt, ws_) : fast_marching(pb, opt, ws_);
