@@ -248,9 +248,12 @@ struct fmm_marcher {
         ws.state_[p] = fmm_far;  // back out of the band; reported as +inf
         return fmm_status::capped;
       }
-      ws.group_.clear();
+      // The group of cells frozen together, in the workspace's buffer of one entry per cell (a
+      // group never holds a cell twice): no vector growth test on the march's path.
+      std::uint32_t* const group = ws.group_.data();
+      std::size_t group_size = 0;
       ws.state_[p] = fmm_frozen;
-      ws.group_.push_back(p);
+      group[group_size++] = p;
       if constexpr (Queue::exact) {
         // scikit-fmm freezes every cell whose key equals the popped one before updating any
         // neighbour, which makes the result independent of the heap's tie order.
@@ -258,12 +261,13 @@ struct fmm_marcher {
           double k2 = 0.0;
           const std::uint32_t p2 = q.pop(k2);
           ws.state_[p2] = fmm_frozen;
-          ws.group_.push_back(p2);
+          group[group_size++] = p2;
         }
       }
+      const std::span<const std::uint32_t> members(group, group_size);
       bool done = false;
       if constexpr (Queue::exact) ++ws.groups_;  // the freezing order, for fast_marching_resume()
-      for (std::uint32_t g : ws.group_) {
+      for (std::uint32_t g : members) {
         if constexpr (Queue::exact) {
           ws.order_[g] = ws.groups_;
           ws.frozen_lo_ = g < ws.frozen_lo_ ? g : ws.frozen_lo_;  // the rows fast_marching_resume() visits
@@ -273,12 +277,12 @@ struct fmm_marcher {
         if (vg > max_value) max_value = vg;
         if (ws.query_[g] != 0 && --queries_left == 0) done = true;
       }
-      frozen += ws.group_.size();
+      frozen += group_size;
       if (done) {
         if (!opt.complete_query_level) return fmm_status::queries_frozen;
         level = max_value;  // not below any query's value
       }
-      for (std::uint32_t g : ws.group_) {
+      for (std::uint32_t g : members) {
         for (std::size_t dir = 0; dir < 4; ++dir) {
           const std::size_t n = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(g) + offs[dir]);
           const std::uint8_t sn = ws.state_[n];

@@ -74,7 +74,7 @@ class fmm_workspace {
       state_.resize(n, detail::fmm_mask);
       negative_.resize(n, 0);
       query_.resize(n, 0);
-      group_.reserve(n);
+      group_.resize(n);
       if constexpr (Queue::exact) order_.resize(n);
     }
     std::fill(state_.begin(), state_.begin() + static_cast<std::ptrdiff_t>(n), detail::fmm_mask);
@@ -124,7 +124,7 @@ class fmm_workspace {
   std::vector<std::uint8_t> negative_;  // phi fronts: 1 where phi <= epsilon (negative root)
   std::vector<std::uint8_t> query_;     // 1 at query cells during a solve, 0 otherwise
   std::vector<double> inv_speed2_;      // 1 / speed^2 (only sized when a speed field is used)
-  std::vector<std::uint32_t> group_;    // cells frozen together (equal keys)
+  std::vector<std::uint32_t> group_;    // cells frozen together (equal keys), one entry per cell
   std::vector<std::uint32_t> order_;    // exact queue: the group in which a frozen cell froze (0 = sources)
   std::uint32_t groups_ = 0;            // exact queue: groups frozen so far in this solve
   std::size_t frozen_lo_ = 0, frozen_hi_ = 0;  // exact queue: lowest / highest padded index frozen (lo > hi: none)
