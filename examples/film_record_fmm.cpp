@@ -55,11 +55,11 @@ struct settings {
 // The simulator, with a look at the agent before each action is executed: act() has just returned,
 // so the navigator holds the problem of the decision that chose the action.
 struct recording_env {
-  recording_env(film::sim::simulator& s, const gt_agent* a,
+  recording_env(film::sim::simulator& s, const gt_agent& a,
                 std::function<void(std::size_t planned, std::size_t solves, bool reused)> f)
       : sim(s), agent(a), on_plan(std::move(f)) {}
   film::sim::simulator& sim;
-  const gt_agent* agent;
+  const gt_agent& agent;
   // Called once per planning decision: its index in the episode, the FMM solves it ran, whether it
   // reused the distance field instead (no solve).
   std::function<void(std::size_t planned, std::size_t solves, bool reused)> on_plan;
@@ -69,14 +69,12 @@ struct recording_env {
 
   film::observation reset() { return sim.reset(); }
   film::step_result step(const film::action& a) {
-    if (agent != nullptr) {
-      const auto& nav = agent->planner();
-      const std::size_t plans = nav.fmm_solves() + nav.field_reuses();
-      if (plans > seen_plans) {
-        on_plan(planned++, nav.fmm_solves() - solves_before, nav.fmm_solves() == solves_before);
-        seen_plans = plans;
-        solves_before = nav.fmm_solves();
-      }
+    const auto& nav = agent.planner();
+    const std::size_t plans = nav.fmm_solves() + nav.field_reuses();
+    if (plans > seen_plans) {
+      on_plan(planned++, nav.fmm_solves() - solves_before, nav.fmm_solves() == solves_before);
+      seen_plans = plans;
+      solves_before = nav.fmm_solves();
     }
     return sim.step(a);
   }
@@ -171,7 +169,7 @@ int main(int argc, char** argv) {
                  << '\n';
         ++problems;
       };
-      recording_env env{sim, &a, record};
+      recording_env env{sim, a, record};
       (void)film::run_episode(env, a, scene.goal.sentence, film::instruction_of(scene.goal),
                               film::derive_seed(s.seed, index));
       if (!s.quiet) bar.tick();
