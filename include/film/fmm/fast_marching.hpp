@@ -1139,16 +1139,18 @@ fmm_result fast_marching(const fmm_problem& problem, const fmm_options& options,
 
 /// The same result as `fast_marching(problem, options, ws, out)`, bit for bit, computed from the
 /// solve the workspace holds when that was a solve of the same sources with the same options on a
-/// traversable mask that differs in some cells: the values below the lowest value frozen within 2
-/// cells of a changed cell are kept, and the march goes on from there in the new mask. An agent
-/// whose map changes near it while its target stays (FILM re-plans at every decision) re-marches
-/// only the part of the field beyond what changed. Falls back to a full solve when the workspace
-/// holds no such solve (another source set or options, a phi, speed or heuristic solve, or a change
-/// next to a source). `fmm_result::kept` counts the values kept.
-/// Exact queue only (`binary_heap_queue`: a compile-time error otherwise); unit speed, sources.
+/// traversable mask that differs in some cells: the cells frozen before the first group that froze
+/// a cell within 2 cells of a changed one keep their values, and the march goes on from there in
+/// the new mask. An agent whose map changes near it while its target stays (FILM re-plans at every
+/// decision) re-marches only the part of the field beyond what changed. Falls back to a full solve
+/// when the workspace holds no such solve (other sources or options, no source, a phi, speed or
+/// heuristic solve, an empty or not row-contiguous mask, a change next to a source);
+/// `fmm_result::kept` counts the values kept (0 after a full solve).
+/// Exact queue only (`binary_heap_queue`: a compile-time error otherwise). docs/fmm.md, "Resuming a solve".
 /// @throws std::invalid_argument as fast_marching().
-/// Complexity: one pass over the grid (changed cells, states, band) plus the march of the cells
-/// not kept; allocates nothing after the first solve on a workspace of this size.
+/// Complexity: passes over the rows the last solve froze (changed cells, kept cells, band), the
+/// vectorised mask pass over the others, and the march of the cells not kept; allocates nothing
+/// after the first solve on a workspace of this size.
 template <class Queue>
 fmm_result fast_marching_resume(const fmm_problem& problem, const fmm_options& options, fmm_workspace<Queue>& ws,
                                 strided_view<double, 2> out = {}) {
