@@ -72,7 +72,6 @@ struct settings {
   std::string planner = "film";  // film | film+ (presets::enable_film_plus: film's options that are not in FILM)
 };
 
-// One ALFRED episode: a trajectory and the annotation to take the goal sentence from.
 // The language backends are loaded once and shared read-only by every episode.
 struct shared_film_table {  // FILM's precomputed BERT predictions
   std::shared_ptr<const film::film_prediction_parser> table;

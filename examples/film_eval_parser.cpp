@@ -116,8 +116,7 @@ int main(int argc, char** argv) {
       const std::vector<std::string> no_steps;
       for (const auto& g : goals) {
         const auto p = parser.parse(g.text, with_steps ? g.steps : no_steps, ws);
-        const auto ok = film::compare_fields(p, g.gold);
-        if (ok[0] && ok[1] && ok[2] && ok[3] && ok[5]) continue;
+        if (film::five_fields_correct(film::compare_fields(p, g.gold))) continue;
         out << g.text << "\n  gold " << describe(g.gold) << "\n  pred " << describe(p) << "  conf " << p.confidence << "\n";
         if (with_steps)
           for (const auto& st : g.steps) out << "    step: " << st << "\n";

@@ -374,8 +374,7 @@ int main(int argc, char** argv) {
         for (std::size_t k = 0; k < models.size(); ++k)
           for (const auto& g : held[k]) {
             const auto p = models[k].parse(g.text, g.steps, ws);
-            const auto ok = film::compare_fields(p, g.gold);
-            if (ok[0] && ok[1] && ok[2] && ok[3] && ok[5]) continue;
+            if (film::five_fields_correct(film::compare_fields(p, g.gold))) continue;
             out << g.text << "\n  gold " << describe(g.gold) << "\n  pred " << describe(p) << "\n  goal "
                 << describe(models[k].parse(g.text, {}, ws)) << "\n";
             for (const auto& st : g.steps) out << "    step: " << st << "\n";

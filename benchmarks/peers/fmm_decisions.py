@@ -165,8 +165,8 @@ def main():
     if sel.any():
         print(f"| unreachable | {int(sel.sum())} | {np.median(t_sk[sel]):.2f} | {np.median(t_heap[sel]):.3f} | "
               f"{np.median(x_heap[sel]):.1f} | {np.median(x_unt[sel]):.1f} |")
+    by_id = {p["problem"]: p for p in problems}
     if a.csv:
-        by_id = {p["problem"]: p for p in problems}
         with open(a.csv, "w") as f:
             f.write("problem,episode,planned_decision,reused,solves,agent_distance,skfmm_film_ms,heap_ms,untidy_ms,"
                     "frozen_heap,reached_skfmm\n")
@@ -177,7 +177,7 @@ def main():
         print(f"\nper problem: {a.csv}")
     # Where the navigator reused its distance field it ran no solve at all at that decision
     # (planning_config::reuse_distance_field): the ratios of the decisions it did solve.
-    solved = np.array([not next(p for p in problems if p["problem"] == r[0])["reused"] for r in rows])
+    solved = np.array([not by_id[r[0]]["reused"] for r in rows])
     if solved.any() and not solved.all():
         print(f"\ndecisions that ran a solve (the others reused the field): {int(solved.sum())} of {len(rows)}; "
               f"x heap {quantiles(x_heap[solved])}, x untidy {quantiles(x_unt[solved])} (min / p10 / median / p90 / max); "

@@ -876,3 +876,18 @@ TEST_CASE("parser: shared_statistical_parser answers as its model, and copies sh
   CHECK_THROWS_WITH(film::shared_statistical_parser{std::make_shared<const film::statistical_parser>()},
                     Catch::Matchers::Contains("an empty parser"));
 }
+
+TEST_CASE("parser: five_fields_correct() is FILM's measure: type, object, parent, mrecep, sliced; not toggle", "[language]") {
+  std::array<bool, film::parser_field_count> ok{};
+  ok.fill(true);
+  CHECK(film::five_fields_correct(ok));
+  ok[static_cast<std::size_t>(film::parser_field::toggle)] = false;
+  CHECK(film::five_fields_correct(ok));
+  for (const film::parser_field f : {film::parser_field::type, film::parser_field::object, film::parser_field::parent,
+                                     film::parser_field::mrecep, film::parser_field::sliced}) {
+    ok.fill(true);
+    ok[static_cast<std::size_t>(f)] = false;
+    INFO(film::to_string(f));
+    CHECK_FALSE(film::five_fields_correct(ok));
+  }
+}

@@ -50,15 +50,24 @@ struct parser_evaluation {
   return ok;
 }
 
+/// True when `ok` (compare_fields()) has FILM's five fields right: type, object, parent, mrecep,
+/// sliced (toggle_target aside, as FILM scores its parser).
+[[nodiscard]] constexpr bool five_fields_correct(const std::array<bool, parser_field_count>& ok) noexcept {
+  for (const parser_field f :
+       {parser_field::type, parser_field::object, parser_field::parent, parser_field::mrecep, parser_field::sliced})
+    if (!ok[static_cast<std::size_t>(f)]) return false;
+  return true;
+}
+
 namespace detail {
 // Adds one prediction to the counts.
 inline void tally(parser_evaluation& ev, const parsed_instruction& p, const labelled_goal& g) {
   const auto ok = compare_fields(p, g.gold);
   ++ev.sentences;
   for (std::size_t f = 0; f < parser_field_count; ++f) ev.correct[f] += ok[f] ? 1 : 0;
-  const bool five = ok[0] && ok[1] && ok[2] && ok[3] && ok[5];
+  const bool five = five_fields_correct(ok);
   ev.all_five_correct += five ? 1 : 0;
-  ev.all_six_correct += five && ok[4] ? 1 : 0;
+  ev.all_six_correct += five && ok[static_cast<std::size_t>(parser_field::toggle)] ? 1 : 0;
   ev.invalid += is_valid(p) ? 0 : 1;
   ++ev.confusion[static_cast<std::size_t>(g.gold.type)][static_cast<std::size_t>(p.type)];
 }
@@ -101,8 +110,7 @@ template <NBestInstructionParser Parser>
     const std::vector<parsed_instruction> ranked =
         parser.parse_n_best(g.text, with_steps ? std::span<const std::string>(g.steps) : std::span<const std::string>(no_steps), k);
     for (std::size_t r = 0; r < ranked.size() && r < k; ++r) {
-      const auto ok = compare_fields(ranked[r], g.gold);
-      if (ok[0] && ok[1] && ok[2] && ok[3] && ok[5]) {
+      if (five_fields_correct(compare_fields(ranked[r], g.gold))) {
         ++ev.gold_at[r];
         break;
       }
