@@ -125,15 +125,19 @@ std::string run_film_plus(const std::filesystem::path& traj, const std::filesyst
                                                             std::forward<MakeEnv>(make_env));
 }
 
-// The traj_data.json files of the named valid_seen trials (each must exist).
-std::vector<std::filesystem::path> valid_seen_trajectories(const std::filesystem::path& alfred,
-                                                           const std::vector<std::string>& trials) {
+// The traj_data.json files of the named trials of an ALFRED split (each must exist).
+std::vector<std::filesystem::path> split_trajectories(const std::filesystem::path& alfred, std::string_view split,
+                                                      const std::vector<std::string>& trials) {
   std::vector<std::filesystem::path> out;
   for (const auto& t : trials) {
-    out.push_back(alfred / "json_2.1.0/valid_seen" / t / "traj_data.json");
+    out.push_back(alfred / "json_2.1.0" / split / t / "traj_data.json");
     REQUIRE(std::filesystem::exists(out.back()));
   }
   return out;
+}
+std::vector<std::filesystem::path> valid_seen_trajectories(const std::filesystem::path& alfred,
+                                                           const std::vector<std::string>& trials) {
+  return split_trajectories(alfred, "valid_seen", trials);
 }
 
 // One side of an on/off comparison of a film+ rule: the summed per-episode counts and the tasks
@@ -477,6 +481,54 @@ TEST_CASE("agent episodes: a target whose region was deleted too far away is app
        << without.tasks);
   CHECK(with.count >= 3);
   CHECK(without.count <= 1);
+}
+
+TEST_CASE("agent episodes: a lamp deleted while cycling is readmitted once it is visible (readmit_deleted_when_visible)",
+          "[agent][e2e][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  // train trajectories (eighteenth session) whose desk lamp is out of view where the agent stops:
+  // FILM deletes the lamp's region at that look-around decision (§1.11), the lamp comes into view
+  // one rotation later, visible and centred but off the map, and the approach waits (LookUp_0)
+  // for an execute flag that needs the region on the map until the step limit.
+  const std::vector<std::string> trials{
+      "look_at_obj_in_light-Statue-None-DeskLamp-218/trial_T20190909_085249_636757",
+      "look_at_obj_in_light-Pencil-None-DeskLamp-304/trial_T20190908_235326_884738"};
+  const auto trajs = split_trajectories(*alfred, "train", trials);
+  const auto base = film::testing::test_seed(41);
+  INFO("base seed " << base);
+  const auto [with, without] = successes_on_and_off(trajs, *alfred, base, [](film::agent_config& c, bool on) {
+    c.readmit_deleted_when_visible = on;
+  });
+  INFO("successful episodes of 2: with the rule " << with.count << with.tasks << "; without " << without.count
+       << without.tasks);
+  CHECK(with.count == 2);     // film_eval: the 6 annotations of the two trajectories succeed
+  CHECK(without.count == 0);  // each waits at the lamp until the step limit
+}
+
+TEST_CASE("agent episodes: a receptacle seen out of reach where the planner stops is walked to "
+          "(approach_seen_target_moves)",
+          "[agent][e2e][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  // train trajectories (eighteenth session) whose receptacle or object the planner reaches only
+  // through a large goal dilation (§2.7): the look-around at the stop sees it 1.6-2 m away, deletes
+  // its region, and after the readmissions the target is off the map until the step limit.
+  const std::vector<std::string> trials{
+      "pick_two_obj_and_place-SoapBar-None-GarbageCan-420/trial_T20190908_143300_746836",
+      "look_at_obj_in_light-Plate-None-FloorLamp-223/trial_T20190908_115332_812519",
+      "pick_two_obj_and_place-CellPhone-None-SideTable-310/trial_T20190908_123211_754215",
+      "pick_two_obj_and_place-CreditCard-None-SideTable-326/trial_T20190908_184844_354498"};
+  const auto trajs = split_trajectories(*alfred, "train", trials);
+  const auto base = film::testing::test_seed(43);
+  INFO("base seed " << base);
+  const auto [with, without] = successes_on_and_off(trajs, *alfred, base, [](film::agent_config& c, bool on) {
+    if (!on) c.automaton.approach_seen_target_moves = 0;
+  });
+  INFO("successful episodes of 4: with the rule " << with.count << with.tasks << "; without " << without.count
+       << without.tasks);
+  CHECK(with.count >= 2);
+  CHECK(without.count + 2 <= with.count);  // default seed: 3 with, 1 without
 }
 
 TEST_CASE("agent episodes: a target seen inside a closed cabinet is picked up after opening it (failed_pickup_receptacles)",

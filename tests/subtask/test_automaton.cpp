@@ -580,6 +580,8 @@ TEST_CASE("automaton: misuse and bad configuration raise specific errors", "[sub
 
 TEST_CASE("automaton: reason names", "[subtask]") {
   CHECK(film::to_string(decision_reason::move_until_visible) == "move_until_visible");
+  CHECK(film::to_string(decision_reason::approach_seen_target) == "approach_seen_target");
+  CHECK(film::to_string(decision_reason::interact) == "interact");
   CHECK(film::to_string(decision_reason::episode_over) == "episode_over");
   CHECK(film::to_string(decision_reason::consecutive_retry) == "consecutive_retry");
   CHECK(film::to_string(episode_status::failure_limit) == "failure_limit");
@@ -640,6 +642,53 @@ TEST_CASE("automaton: a successful side step resets the failed-side-step count",
   CHECK(d.a.state().failed_side_steps == 0);
   d.f.ahead_free = false;
   CHECK(d.act().reason == decision_reason::side_step);  // still off-centre: no execution
+}
+
+TEST_CASE("automaton: approach_seen_target_moves walks toward a centred target out of reach, then looks around", "[subtask]") {
+  // FILM's rule: reached, the target in view 3 m away is not visible, so the look-around starts.
+  driver film({st("SideTable", action_kind::put_object, true)});
+  film.f.target_on_map = true;
+  film.f.target = far_at(150);
+  film.f.plan = planner_advice::reached_target;
+  CHECK(film.act().reason == decision_reason::move_until_visible);
+
+  film::automaton_config c;
+  c.approach_seen_target_moves = 2;
+  driver d({st("SideTable", action_kind::put_object, true)}, c);
+  d.f.target_on_map = true;
+  d.f.target = far_at(150);
+  d.f.plan = planner_advice::reached_target;
+  for (std::size_t k = 1; k <= 2; ++k) {
+    INFO("approach move " << k);
+    const auto s = d.act();
+    CHECK(s.act.label() == "MoveAhead_25");
+    CHECK(s.reason == decision_reason::approach_seen_target);
+    CHECK(d.a.state().approach_moves == k);
+    CHECK(d.a.state().look_around_in_cycle == 0);  // not a look-around decision: no deletion counts
+    CHECK_FALSE(d.last_report().delete_nearest_goal_region);
+  }
+  CHECK(d.act().reason == decision_reason::move_until_visible);  // the subtask's moves are spent
+
+  // A blocked approach move ends them at once.
+  driver b({st("SideTable", action_kind::put_object, true)}, c);
+  b.f.target_on_map = true;
+  b.f.target = far_at(150);
+  b.f.plan = planner_advice::reached_target;
+  CHECK(b.act(failed_outcome).reason == decision_reason::approach_seen_target);
+  CHECK(b.act().reason == decision_reason::move_until_visible);
+  CHECK(b.a.state().approach_moves == 2);
+
+  // Not off-centre, not when the cells ahead are blocked, not when nothing is in view.
+  for (int k = 0; k < 3; ++k) {
+    INFO("case " << k);
+    driver e({st("SideTable", action_kind::put_object, true)}, c);
+    e.f.target_on_map = true;
+    e.f.plan = planner_advice::reached_target;
+    e.f.target = k == 0 ? far_at(20) : k == 1 ? far_at(150) : absent();
+    e.f.ahead_free = k != 1;
+    CHECK(e.act().reason == decision_reason::move_until_visible);
+    CHECK(e.a.state().approach_moves == 0);
+  }
 }
 
 TEST_CASE("automaton: an inserted subtask runs first, and FILM's consecutive rules read the template", "[subtask]") {

@@ -91,6 +91,7 @@ TEST_CASE("automaton properties: random worlds never exceed the limits nor leave
     c.success = u(g) < 0.5 ? film::success_source::frame_change : film::success_source::environment;
     c.opposite_side_step = u(g) < 0.8;
     c.check_space_before_side_step = u(g) < 0.8;
+    c.approach_seen_target_moves = u(g) < 0.5 ? 4 : 0;
     film::subtask_automaton a(c);
     const auto& ins = instructions[static_cast<std::size_t>(u(g) * static_cast<double>(instructions.size()))];
     const film::subtask_list list = film::expand(ins);

@@ -185,6 +185,7 @@ class agent {
     sighted_.assign(map_.plane_size(), 0);
     sighted_class_ = no_class;
     deleted_at_.reset();
+    any_deleted_ = false;
     readmissions_ = 0;
     puts_done_ = 0;
     first_cells_.assign(map_.plane_size(), 0);
@@ -759,13 +760,19 @@ class agent {
   [[nodiscard]] decision_facts facts_for(class_id cls) {
     decision_facts f;
     f.target_on_map = region_on_map(cls);
-    const auto mask = make_view(frame_target_mask(cls).data(), frame_h_, frame_w_);
-    const auto depth = make_view(static_cast<const float*>(depth_buf_.data()), frame_h_, frame_w_);
-    f.target = compute_mask_stats(mask, depth);
-    if (cfg_.visibility_capsule_distance && f.target.pixel_count > 0)  // not FILM's test (agent_config)
-      f.target.min_depth_m = min_capsule_distance(mask, depth, camera_, automaton_.state().horizon_deg,
-                                                  cfg_.projection.camera_height_m);
+    f.target = target_stats(frame_target_mask(cls));
     return f;
+  }
+  /// The automaton's mask facts of a target mask in the current frame; min_depth_m is the distance
+  /// the visibility test (§5.2) compares, the capsule distance with visibility_capsule_distance.
+  [[nodiscard]] mask_stats target_stats(const std::vector<std::uint8_t>& frame_mask) const {
+    const auto mask = make_view(frame_mask.data(), frame_h_, frame_w_);
+    const auto depth = make_view(static_cast<const float*>(depth_buf_.data()), frame_h_, frame_w_);
+    mask_stats st = compute_mask_stats(mask, depth);
+    if (cfg_.visibility_capsule_distance && st.pixel_count > 0)  // not FILM's test (agent_config)
+      st.min_depth_m = min_capsule_distance(mask, depth, camera_, automaton_.state().horizon_deg,
+                                            cfg_.projection.camera_height_m);
+    return st;
   }
 
   [[nodiscard]] action attach_mask(action_kind kind, class_id cls, mask_source src) {
@@ -845,6 +852,7 @@ class agent {
   void new_target() {
     std::fill(deleted_.begin(), deleted_.end(), std::uint8_t{0});
     deleted_at_.reset();
+    any_deleted_ = false;
     readmissions_ = 0;
     navigator_.new_goal();
     unseen_decisions_ = 0;
@@ -913,19 +921,25 @@ class agent {
   /// - agent_config::target_sighting: its map cells join the sighting plane, whatever FILM's height
   ///   band and point threshold let into the map (cleared when the target class changes);
   /// - agent_config::readmit_deleted_after_m: farther than that from the last deletion, its cells
-  ///   are no longer deleted (at most readmit_deleted_limit times per target).
+  ///   are no longer deleted (at most readmit_deleted_limit times per target);
+  /// - agent_config::readmit_deleted_when_visible: within the visibility distance, its cells are no
+  ///   longer deleted (no limit, not counted).
   void project_target_in_view() {
     const class_id cls = automaton_.target_class();
     if (cls < 0) return;
     const bool sight = cfg_.target_sighting;
-    const bool readmit = cfg_.readmit_deleted_after_m > 0.0 && deleted_at_ && readmissions_ < cfg_.readmit_deleted_limit &&
-                         std::hypot(pose_.x_m - deleted_at_->x_m, pose_.y_m - deleted_at_->y_m) > cfg_.readmit_deleted_after_m;
+    const bool far_readmit = cfg_.readmit_deleted_after_m > 0.0 && deleted_at_ && readmissions_ < cfg_.readmit_deleted_limit &&
+                             std::hypot(pose_.x_m - deleted_at_->x_m, pose_.y_m - deleted_at_->y_m) > cfg_.readmit_deleted_after_m;
     if (sight && cls != sighted_class_) {
       std::fill(sighted_.begin(), sighted_.end(), std::uint8_t{0});
       sighted_class_ = cls;
     }
-    if (!sight && !readmit) return;
+    const bool may_be_visible = cfg_.readmit_deleted_when_visible && any_deleted_;
+    if (!sight && !far_readmit && !may_be_visible) return;
     const std::vector<std::uint8_t>& mask = frame_target_mask(cls);
+    const bool visible_readmit =
+        may_be_visible && target_stats(mask).min_depth_m <= cfg_.automaton.visibility_distance_m;
+    const bool readmit = far_readmit || visible_readmit;
     bool readmitted = false;
     for_each_pixel_cell([&](std::size_t i) { return mask[i] != 0; },
                         [&](std::size_t, cell c) {
@@ -937,7 +951,7 @@ class agent {
                             deleted_[k] = 0;
                           }
                         });
-    if (!readmitted) return;
+    if (!readmitted || !far_readmit) return;
     ++readmissions_;
     deleted_at_.reset();
   }
@@ -1078,6 +1092,7 @@ class agent {
     for (std::size_t i = 0; i < n; ++i)
       if (lab_[i] == label) deleted_[i] = 1;
     deleted_at_ = pose_;
+    any_deleted_ = true;
   }
 
   D depth_;
@@ -1122,6 +1137,7 @@ class agent {
   std::vector<std::uint8_t> put_before_rgb_;  // the frame a put was chosen on (put_cells_from_frame_change)
   std::vector<std::uint8_t> sighted_;  // project_target_in_view(): cells where the target was seen
   std::optional<pose2> deleted_at_;    // where the last deletion was made (readmit_deleted_after_m)
+  bool any_deleted_ = false;           // a cell of deleted_ was set since the target changed
   std::size_t readmissions_ = 0;       // project_target_in_view()'s readmissions since the target changed
   class_id sighted_class_ = no_class;
   std::vector<std::int32_t> prev_labels_;  // labels of the frame a put was chosen on

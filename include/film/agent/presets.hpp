@@ -78,6 +78,15 @@ struct agent_config {
   double readmit_deleted_after_m = 0.0;
   /// Readmissions per target (readmit_deleted_after_m).
   std::size_t readmit_deleted_limit = 2;
+  /// Not in FILM (false = FILM). The cells where the frame shows the current target within the
+  /// automaton's visibility distance (the test of §5.2 the interaction needs, with
+  /// `visibility_capsule_distance` when set) are no longer deleted, wherever the agent stands and
+  /// however often. FILM deletes the nearest region of a (FloorLamp, ToggleObjectOn) target at every
+  /// look-around decision (§1.11), so a lamp that comes into view one rotation later is visible and
+  /// centred but off the map: FILM's approach then waits (LookUp_0) for an execute flag that needs
+  /// the region on the map until the step limit. The same happens to any target whose region was
+  /// deleted after a look-around and that the agent then sees from where it stands.
+  bool readmit_deleted_when_visible = false;
   /// Not in FILM (false = FILM: the nearest region of the receptacle class, §2.4, and its largest
   /// instance in view, §5.2). pick_two_obj_and_place, whose goal needs both objects in one
   /// receptacle: the receptacle the agent opened or put the first object into is remembered (the
@@ -217,10 +226,11 @@ inline constexpr double film_plus_learned_depth_visibility_m = 1.4;
 /// film_alfred()). With `depth = depth_source::learned` also the visibility test at
 /// `film_plus_learned_depth_visibility_m` (docs/agent.md). The rules: the planner's
 /// `stg_window_fallback` and `turn_on_blocked_diagonal` (docs/planning.md), the automaton's
-/// `waive_centring_after_failed_side_steps` = 2 (docs/subtask.md),
+/// `waive_centring_after_failed_side_steps` = 2 and `approach_seen_target_moves` = 4 (docs/subtask.md),
 /// `visibility_capsule_distance`, `exclude_placed_from_view` with `put_cells_from_frame_change`,
 /// `repick_from_state_receptacle`, `walk_around_hidden_put`, `readmit_deleted_after_m` = 1,
-/// `place_second_with_first`, `target_sighting`, `search_inside_receptacles` = {Fridge, Microwave}
+/// `readmit_deleted_when_visible`, `place_second_with_first`, `target_sighting`,
+/// `search_inside_receptacles` = {Fridge, Microwave}
 /// with `search_inside_after_failed_pickups` = 2 and `failed_pickup_receptacles` = {Cabinet, Drawer},
 /// `reparse_alternatives` = 10 after `reparse_after_decisions` = 400 (docs/agent.md), and the planner's
 /// `relaxed_obstacle_dilation` = 2, `fallback_from_first_decision`, `stop_when_blocked_near_goal`,
@@ -235,12 +245,14 @@ inline void enable_film_plus(agent_config& c, depth_source depth = depth_source:
   c.planning.turn_on_blocked_diagonal = true;
   c.planning.avoid_blocked_moves = true;
   c.automaton.waive_centring_after_failed_side_steps = 2;
+  c.automaton.approach_seen_target_moves = 4;
   c.visibility_capsule_distance = true;
   c.exclude_placed_from_view = true;
   c.put_cells_from_frame_change = true;
   c.repick_from_state_receptacle = true;
   c.walk_around_hidden_put = true;
   c.readmit_deleted_after_m = 1.0;
+  c.readmit_deleted_when_visible = true;
   c.place_second_with_first = true;
   c.target_sighting = true;
   c.search_inside_receptacles = {alfred_class("Fridge"), alfred_class("Microwave")};

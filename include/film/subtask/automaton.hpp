@@ -77,6 +77,7 @@ enum class decision_reason : std::uint8_t {
   move_behind,           ///< after a failed Open/Close: back up 25 cm (§5.1 a, §5.5)
   rotate_back,           ///< after a failed side step: rotate toward its direction (§5.1 b)
   move_until_visible,    ///< target not visible: look around (§5.1 d, §5.5)
+  approach_seen_target,  ///< target in view but too far: MoveAhead toward it (not in FILM, automaton_config)
   interact,              ///< the execute flag was set: the current subtask's interaction (§5.1 step 4)
   consecutive_interact,  ///< the next subtask right after the previous one, without navigating (§4.4)
   consecutive_retry,     ///< a failed consecutive PickupObject retried with the put mask (§4.4)
@@ -85,14 +86,14 @@ enum class decision_reason : std::uint8_t {
 };
 
 /// Number of decision reasons.
-inline constexpr std::size_t decision_reason_count = 13;
+inline constexpr std::size_t decision_reason_count = 14;
 
 /// A short name of a decision reason, e.g. "move_until_visible".
 [[nodiscard]] constexpr std::string_view to_string(decision_reason r) noexcept {
   constexpr std::array<std::string_view, decision_reason_count> names{
       "navigate",         "look_down_up_left",  "search_goal_rotate",   "side_step",         "centred_wait",
-      "move_behind",      "rotate_back",        "move_until_visible",   "interact",          "consecutive_interact",
-      "consecutive_retry", "goal_reset",        "episode_over"};
+      "move_behind",      "rotate_back",        "move_until_visible",   "approach_seen_target", "interact",
+      "consecutive_interact", "consecutive_retry", "goal_reset",      "episode_over"};
   return names[static_cast<std::size_t>(r)];
 }
 
@@ -146,6 +147,15 @@ struct automaton_config {
   /// FILM's approach repeats side step → fail → rotate back → side step the other way until the step
   /// limit: the rotate-back decision pushes no side-step entry, so the L,R,L rule never fires.
   std::size_t waive_centring_after_failed_side_steps = 0;
+  /// Not in FILM (0 = off, FILM's rule). During the approach, when the target is in view and
+  /// centred (§5.2) but farther than the visibility distance, and the two cells ahead are free
+  /// (decision_facts::ahead_free), MoveAhead_25 toward it instead of a MoveUntilVisible step, at most
+  /// this many times per subtask. FILM's planner stops at the dilated goal (§2.7), which for a
+  /// receptacle its obstacle dilation hides (a side table between a bed and a wall) can be 2 m from
+  /// it: the look-around there sees the target out of reach, deletes its region (§1.11), and after a
+  /// few such visits the target is gone from the map for the rest of the episode. A blocked move
+  /// ends the subtask's approach moves.
+  std::size_t approach_seen_target_moves = 0;
 };
 
 /// What the agent knows at a decision, about the current goal class (target_class()) in the
@@ -210,6 +220,7 @@ struct automaton_state {
   std::array<side_step_entry, 3> last_side_steps{};  ///< most recent first (`last_three_sidesteps`)
   side rotated_after_side_step = side::none; ///< the previous decision rotated back this way (`rotate_aftersidestep`)
   std::size_t failed_side_steps = 0;         ///< consecutive failed side steps for this subtask (not in FILM)
+  std::size_t approach_moves = 0;            ///< approach_seen_target moves for this subtask (not in FILM)
   int look_down_up_left_phase = 0;           ///< 0 none, 1 = B next, 2 = C next (`lookDownUpLeft_count`)
   std::size_t look_down_up_left_used = 0;    ///< routines used for the current search goal (`action_5_count`)
   std::size_t move_until_visible_order = 0;  ///< MoveUntilVisible counter (`move_until_visible_order`)
@@ -686,6 +697,17 @@ class subtask_automaton {
       s_.side_step_phase = 1;
       return;
     }
+    // Not in FILM (automaton_config::approach_seen_target_moves): walk toward a target out of reach;
+    // a blocked move ends the subtask's approach moves (the simulator would block it again).
+    if (s_.decision == decision_reason::approach_seen_target && !s_.last_success)
+      s_.approach_moves = cfg_.approach_seen_target_moves;
+    if (s_.approach_moves < cfg_.approach_seen_target_moves && f.target.pixel_count > 0 && f.ahead_free &&
+        is_centred(f.target, cfg_.centre_min_col_px, cfg_.centre_max_col_px)) {
+      ++s_.approach_moves;
+      begin(decision_reason::approach_seen_target);
+      prog_.push(detail::op::fixed_action(action_kind::move_ahead, 25));
+      return;
+    }
     // d. MoveUntilVisible
     scratch_.moved_until_visible = true;
     begin(decision_reason::move_until_visible);
@@ -838,6 +860,7 @@ class subtask_automaton {
     s_.look_around_in_cycle = 0;
     s_.look_around_cycles = 0;
     s_.failed_side_steps = 0;
+    s_.approach_moves = 0;
     s_.execute = false;
     s_.evaluate_execute = false;
     if (off_deg(cfg_.navigation_horizon_deg) && !s_.consecutive) {
