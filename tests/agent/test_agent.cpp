@@ -186,6 +186,17 @@ TEST_CASE("presets: learned depth changes the mapper's thresholds and film+'s vi
   CHECK(film::presets::film_alfred_learned_depth().projection.obstacle_threshold == want.obstacle_threshold);
 }
 
+TEST_CASE("presets: film+ maps 16 m instead of FILM's 12 m, with FILM's cells", "[agent][presets]") {
+  film::agent_config c = film::presets::film_sim();
+  CHECK(c.grid.rows() == 240);  // FILM_SPEC Table 0
+  film::presets::enable_film_plus(c);
+  CHECK(c.grid.rows() == film::presets::film_plus_map_cells);
+  CHECK(c.grid.cols() == film::presets::film_plus_map_cells);
+  CHECK(c.grid.cell_size_m() == 0.05);
+  CHECK(c.planning.cell_size_m == c.grid.cell_size_m());
+  CHECK(std::abs(static_cast<double>(c.grid.rows()) * c.grid.cell_size_m() - 16.0) < 1e-9);  // metres
+}
+
 namespace {
 // A parser whose readings of every sentence are given, most probable first.
 struct scripted_n_best_parser {

@@ -531,6 +531,29 @@ TEST_CASE("agent episodes: a receptacle seen out of reach where the planner stop
   CHECK(without.count + 2 <= with.count);  // default seed: 3 with, 1 without
 }
 
+TEST_CASE("agent episodes: a lamp beyond FILM's 12 m map is mapped on film+'s 16 m map (film_plus_map_cells)",
+          "[agent][e2e][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  // train living rooms (eighteenth session) whose floor lamp stands more than 6 m from the start,
+  // the map's centre: the agent sees it, but its pixels project off FILM's 240-cell map, so it is
+  // never mapped and the agent searches for it until the step limit.
+  const std::vector<std::string> trials{
+      "look_at_obj_in_light-CreditCard-None-FloorLamp-210/trial_T20190908_102153_543329",
+      "look_at_obj_in_light-CreditCard-None-FloorLamp-213/trial_T20190909_144511_768997",
+      "look_at_obj_in_light-Laptop-None-FloorLamp-223/trial_T20190907_044919_990609"};
+  const auto trajs = split_trajectories(*alfred, "train", trials);
+  const auto base = film::testing::test_seed(47);
+  INFO("base seed " << base);
+  const auto [with, without] = successes_on_and_off(trajs, *alfred, base, [](film::agent_config& c, bool on) {
+    if (!on) c.grid = film::grid_geometry{};  // FILM's 240 x 240 cells of 5 cm
+  });
+  INFO("successful episodes of 3: on the 16 m map " << with.count << with.tasks << "; on FILM's " << without.count
+       << without.tasks);
+  CHECK(with.count >= 2);
+  CHECK(without.count == 0);
+}
+
 TEST_CASE("agent episodes: a target seen inside a closed cabinet is picked up after opening it (failed_pickup_receptacles)",
           "[agent][e2e][data]") {
   const auto alfred = film::testing::alfred_data_dir();

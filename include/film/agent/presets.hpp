@@ -216,6 +216,13 @@ enum class depth_source {
   learned,       ///< a depth estimator with per-pixel noise (FILM's learned depth; degraded_perception)
 };
 
+/// film+'s map side, cells of 5 cm: 16 m instead of FILM's 12 m (240 cells, Table 0). The agent
+/// starts at the map's centre, and in 9.1 % of the 1,051 ALFRED trajectories of the data folder
+/// (train and valid_seen) the scene's reachable positions reach farther than 5 m from the start
+/// (so objects 1 m beyond them fall off FILM's map; 1.2 % beyond 7 m, the 16 m map's reach): such a
+/// target is seen but never mapped, and the agent searches for it until the step limit.
+inline constexpr std::size_t film_plus_map_cells = 320;
+
 /// film+'s visibility distance with learned depth, metres (FILM: 1.5 = ALFRED's, §5.2). The
 /// automaton's test takes the minimum depth over the target mask, and the minimum of many noisy
 /// pixels lies a few σ nearer than the surface (degraded_perception's default σ at 1.5 m is 4 cm),
@@ -224,7 +231,8 @@ inline constexpr double film_plus_learned_depth_visibility_m = 1.4;
 
 /// Turns on film's options that are not FILM's rules (`film_eval --planner film+`; all off in
 /// film_alfred()). With `depth = depth_source::learned` also the visibility test at
-/// `film_plus_learned_depth_visibility_m` (docs/agent.md). The rules: the planner's
+/// `film_plus_learned_depth_visibility_m` (docs/agent.md). The map: `film_plus_map_cells` square
+/// (same cell size). The rules: the planner's
 /// `stg_window_fallback` and `turn_on_blocked_diagonal` (docs/planning.md), the automaton's
 /// `waive_centring_after_failed_side_steps` = 2 and `approach_seen_target_moves` = 4 (docs/subtask.md),
 /// `visibility_capsule_distance`, `exclude_placed_from_view` with `put_cells_from_frame_change`,
@@ -236,6 +244,7 @@ inline constexpr double film_plus_learned_depth_visibility_m = 1.4;
 /// `relaxed_obstacle_dilation` = 2, `fallback_from_first_decision`, `stop_when_blocked_near_goal`,
 /// `square_goal_fallback` = 18 and `avoid_blocked_moves` (docs/planning.md).
 inline void enable_film_plus(agent_config& c, depth_source depth = depth_source::ground_truth) {
+  c.grid = grid_geometry(film_plus_map_cells, film_plus_map_cells, c.grid.cell_size_m());
   if (depth == depth_source::learned) c.automaton.visibility_distance_m = film_plus_learned_depth_visibility_m;
   c.planning.stg_window_fallback = true;
   c.planning.stop_when_blocked_near_goal = true;
