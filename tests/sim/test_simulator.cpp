@@ -242,6 +242,48 @@ TEST_CASE("sim simulator: Open and Close, closing the fridge cools its contents"
              Contains("OpenObject: Apple|") && Contains("is not openable"));
 }
 
+TEST_CASE("sim simulator: what a closed receptacle holds is hidden and out of reach, even where it sticks out",
+          "[sim][simulator][rules]") {
+  // Imported boxes have class-typical sizes, so an object ALFRED records inside a closed fridge can
+  // stick out of its box (41 % of them in the ALFRED sample); AI2-THOR's door hides it all the same.
+  film::testing::kitchen_ids k{};
+  sim::scene s = kitchen_at(-0.5, 1.5, 270, 30, k);
+  auto& tomato = s.objects[static_cast<std::size_t>(k.tomato)];
+  tomato.box = {{-1.27, 0.9, 1.4}, {-1.17, 1.0, 1.5}};  // 3 cm out of the fridge's open (+x) face
+  const std::int32_t bowl = film::testing::add_object(s, "Bowl", {-1.30, 0.9, 1.6}, {-1.16, 0.96, 1.74}, k.fridge);
+  const std::int32_t mug = film::testing::add_object(s, "Mug", {-1.45, 0.92, 1.62}, {-1.38, 1.0, 1.69}, bowl);
+  REQUIRE(s.is_shut_in(k.tomato));
+  REQUIRE(s.shut_in_by(mug) == k.fridge);  // through the bowl
+  REQUIRE_FALSE(s.is_shut_in(k.apple));
+  s.objects[static_cast<std::size_t>(k.apple)].parent = -1;
+  s.agent.held = k.apple;
+  sim::simulator env(s);
+  (void)env.reset();
+  CHECK(pixels(env, k.tomato) == 0);
+  CHECK(pixels(env, bowl) == 0);
+  sim::simulator_options blind;
+  blind.require_visibility = false;  // the rule itself, not the visibility test before it
+  sim::simulator by_id(s, blind);
+  (void)by_id.reset();
+  CHECK_THAT(by_id.execute(action_kind::put_object, s.objects[static_cast<std::size_t>(bowl)].id).error,
+             Contains("PutObject: Bowl|") && Contains("is inside the closed Fridge|"));
+  REQUIRE(env.step(mask_action(env, action_kind::open_object, k.fridge)).success);
+  CHECK(pixels(env, k.tomato) > 0);
+  CHECK(pixels(env, bowl) > 0);
+  CHECK_FALSE(env.state().is_shut_in(mug));
+  REQUIRE(env.step(mask_action(env, action_kind::put_object, bowl)).success);
+  CHECK(env.state().objects[static_cast<std::size_t>(k.apple)].parent == bowl);
+  REQUIRE(env.step(mask_action(env, action_kind::close_object, k.fridge)).success);
+  CHECK(pixels(env, k.apple) == 0);  // now in the bowl in the closed fridge
+  sim::scene empty_handed = s;
+  empty_handed.agent.held = -1;
+  sim::simulator reach(empty_handed, blind);
+  (void)reach.reset();
+  // The mug lies in the bowl, which lies in the closed fridge: the nearest closed container counts.
+  CHECK_THAT(reach.execute(action_kind::pickup_object, s.objects[static_cast<std::size_t>(mug)].id).error,
+             Contains("PickupObject: Mug|") && Contains("is inside the closed Fridge|"));
+}
+
 TEST_CASE("sim simulator: closing an empty fridge keeps the cooled set unless the ALFRED quirk is on", "[sim][simulator][rules]") {
   film::testing::kitchen_ids k{};
   sim::scene s = kitchen_at(-1.0, 1.5, 270, 30, k);

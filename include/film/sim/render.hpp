@@ -12,8 +12,9 @@
 ///
 /// Geometry rules (`build_geometry`): structures and active, not-held objects are boxes; a receptacle
 /// that holds objects `inside` is a shell of five thin panels open on its `opening` face — except an
-/// openable one while it is closed, which is solid, so the contents of closed receptacles are hidden.
-/// Open doors are not drawn; the held object and its contents are not drawn (FILM masks the held
+/// openable one while it is closed, which is solid, so the contents of closed receptacles are hidden;
+/// an object shut in a closed receptacle (`scene::is_shut_in`) is not drawn at all, so a part that sticks out of the box (imported boxes have class-typical sizes) does
+/// not show it either. Open doors are not drawn; the held object and its contents are not drawn (FILM masks the held
 /// object out of depth anyway).
 #pragma once
 
@@ -129,7 +130,10 @@ inline std::array<std::uint8_t, 3> structure_color(structure_kind k) noexcept {
 }  // namespace detail
 
 /// Builds the renderable geometry of a scene's current state into `out` (reusing its capacity).
-inline void build_geometry(const scene& s, render_geometry& out) {
+/// `draw_shut_in`: also draw the objects shut in closed receptacles (`scene::is_shut_in`), which
+/// then show where their boxes stick out of the receptacle's (film::sim before the nineteenth
+/// session; a see-through door).
+inline void build_geometry(const scene& s, render_geometry& out, bool draw_shut_in = false) {
   out.boxes.clear();
   out.instance_classes.clear();
   out.colors.clear();
@@ -138,6 +142,7 @@ inline void build_geometry(const scene& s, render_geometry& out) {
     out.instance_classes.push_back(o.cls);
     out.colors.push_back(state_color(o));
     if (!o.active || (s.agent.held >= 0 && s.is_carried(static_cast<std::int32_t>(i)))) continue;
+    if (!draw_shut_in && o.parent >= 0 && s.is_shut_in(static_cast<std::int32_t>(i))) continue;  // also where it sticks out
     const auto id = static_cast<std::int32_t>(i);
     if (o.holds == holding::inside && (!o.openable || o.is_open))
       detail::append_shell(out.boxes, o.box, o.opening, id);

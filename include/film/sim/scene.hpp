@@ -277,6 +277,22 @@ struct scene {
       if (p == agent.held) return true;
     return false;
   }
+  /// The nearest closed receptacle that shuts object `o` in, or −1: an openable receptacle that holds
+  /// objects inside (a Fridge, Cabinet, Drawer, Microwave, Safe or Box), closed, that contains `o`
+  /// directly or through others. AI2-THOR neither shows nor lets the agent reach such objects (the
+  /// door hides them), also where an imported box with a class-typical size would let part of the
+  /// object stick out.
+  [[nodiscard]] std::int32_t shut_in_by(std::int32_t o) const noexcept {
+    std::size_t hops = 0;
+    for (std::int32_t p = objects[static_cast<std::size_t>(o)].parent; p >= 0 && hops <= objects.size();
+         p = objects[static_cast<std::size_t>(p)].parent, ++hops) {
+      const scene_object& r = objects[static_cast<std::size_t>(p)];
+      if (r.holds == holding::inside && r.openable && !r.is_open) return p;
+    }
+    return -1;
+  }
+  /// True when object `o` is shut in a closed receptacle (shut_in_by()).
+  [[nodiscard]] bool is_shut_in(std::int32_t o) const noexcept { return shut_in_by(o) >= 0; }
   /// Index of the object with objectId `id`, or −1.
   [[nodiscard]] std::int32_t find(std::string_view id) const noexcept {
     for (std::size_t i = 0; i < objects.size(); ++i)

@@ -72,6 +72,11 @@ struct simulator_options {
   /// emptied fridge after taking the cooled object out and still succeed, so THOR does not report
   /// the empty list as None there (21 of 251 valid_seen replays fail with the quirk on).
   bool empty_receptacle_resets_set = false;
+  /// Draw what closed receptacles hold where it sticks out of their boxes (`build_geometry()`'s
+  /// `draw_shut_in`), as film::sim did before the nineteenth session: a target can then be seen,
+  /// but not picked up, inside a closed receptacle (as behind a see-through door). Off by default:
+  /// AI2-THOR's doors hide what is inside.
+  bool draw_shut_in = false;
 };
 
 /// Number of pieces AI2-THOR cuts a sliceable class into, as seen in ALFRED's expert plans
@@ -206,7 +211,7 @@ class simulator {
     inst_.assign(n, -1);
     cat_.assign(n, -1);
     rgb_.assign(3 * n, 0);
-    build_geometry(state_, geo_);
+    build_geometry(state_, geo_, opt_.draw_shut_in);
     render();
   }
 
@@ -346,8 +351,7 @@ class simulator {
       case action_kind::pickup_object: {
         if (!o.pickupable) return fail(o.id + " is not pickupable");
         if (ag.held >= 0) return fail("hand is not empty, holding " + obj(ag.held).id);
-        if (o.parent >= 0 && obj(o.parent).openable && !obj(o.parent).is_open)
-          return fail(o.id + " is inside the closed " + obj(o.parent).id);
+        if (const std::int32_t c = state_.shut_in_by(t); c >= 0) return fail(o.id + " is inside the closed " + obj(c).id);
         o.parent = -1;
         ag.held = t;
         break;
@@ -358,6 +362,8 @@ class simulator {
         if (!o.is_receptacle()) return fail(o.id + " is not a receptacle");
         if (!accepts(o, h)) return fail(h.id + " cannot be placed in " + o.id);
         if (o.openable && !o.is_open && needs_open_to_place(o.cls)) return fail(o.id + " is closed");
+        if (const std::int32_t c = state_.shut_in_by(t); c >= 0)  // a receptacle shut in another
+          return fail(o.id + " is inside the closed " + obj(c).id);
         std::int32_t anc = t;
         for (; anc >= 0 && anc != ag.held; anc = obj(anc).parent) {}
         if (anc == ag.held) return fail(o.id + " is inside the held " + h.id);
@@ -401,7 +407,7 @@ class simulator {
       }
       default: return fail("not an interaction");
     }
-    build_geometry(state_, geo_);
+    build_geometry(state_, geo_, opt_.draw_shut_in);
     render();
         return {true, {}};
   }
