@@ -313,3 +313,50 @@ TEST_CASE("alfred_import: no fixed box reaches down into a fridge or a microwave
   CHECK(without_count > 0);  // the case exists (e.g. FloorPlan3's SideTable over the microwave)
   CHECK(with_count == 0);
 }
+
+TEST_CASE("alfred_import: the two doors of a double cabinet get one half each of its front (split_door_twins)",
+          "[sim_episodes][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  film::sim::import_options without;
+  without.split_door_twins = false;
+  // Openable receptacles of one class whose boxes share more than half of the smaller's volume.
+  const auto coinciding = [](const film::sim::scene& s, bool show) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < s.objects.size(); ++i)
+      for (std::size_t j = i + 1; j < s.objects.size(); ++j) {
+        const auto &a = s.objects[i], &b = s.objects[j];
+        if (a.cls != b.cls || !a.openable || !b.openable || a.pickupable || b.pickupable) continue;
+        const double ix = std::min(a.box.hi.x, b.box.hi.x) - std::max(a.box.lo.x, b.box.lo.x);
+        const double iy = std::min(a.box.hi.y, b.box.hi.y) - std::max(a.box.lo.y, b.box.lo.y);
+        const double iz = std::min(a.box.hi.z, b.box.hi.z) - std::max(a.box.lo.z, b.box.lo.z);
+        if (ix <= 0 || iy <= 0 || iz <= 0) continue;
+        const auto vol = [](const film::sim::aabb& q) { return q.size().x * q.size().y * q.size().z; };
+        if (ix * iy * iz > 0.5 * std::min(vol(a.box), vol(b.box))) {
+          if (show) UNSCOPED_INFO(a.id << " and " << b.id);
+          ++n;
+        }
+      }
+    return n;
+  };
+  // FloorPlan403's double cabinet under the sinks: the pivots 4 cm apart, and the door ALFRED's
+  // expert opened from x = -1.5 is the left one although its pivot lies to the right.
+  const auto traj = *alfred / "json_2.1.0/train/pick_two_obj_and_place-Candle-None-Cabinet-403/"
+                              "trial_T20190909_065744_416414/traj_data.json";
+  REQUIRE(std::filesystem::exists(traj));
+  const auto ep = film::sim::import_alfred(traj, *alfred / "layouts");
+  const auto& left = ep.start.objects[static_cast<std::size_t>(ep.start.index_of("Cabinet|-01.36|+00.43|+02.87"))];
+  const auto& right = ep.start.objects[static_cast<std::size_t>(ep.start.index_of("Cabinet|-01.40|+00.43|+02.87"))];
+  CHECK(left.box.hi.x == right.box.lo.x);  // side by side, the pair's extent split in the middle
+  CHECK(left.box.lo.x < -1.6);
+  CHECK(right.box.hi.x > -1.2);
+  std::size_t with_count = 0, without_count = 0;
+  for (const auto& t : all_trajectories(*alfred)) {
+    with_count += coinciding(film::sim::import_alfred(t, *alfred / "layouts").start, true);
+    without_count += coinciding(film::sim::import_alfred(t, *alfred / "layouts", without).start, false);
+  }
+  UNSCOPED_INFO("coinciding pairs over the sample's trajectories: " << without_count << " without the split, "
+                << with_count << " with it");
+  CHECK(without_count > 100);
+  CHECK(with_count * 4 < without_count);
+}

@@ -127,6 +127,13 @@ struct import_options {
   /// Lift a fixed box that reaches down into a Fridge's or Microwave's box onto its top (see
   /// import_alfred()): with class-typical sizes a wall cabinet or shelf above one would cover its door.
   bool uncover_appliances = true;
+  /// Split the boxes of door twins (see import_alfred()): two openable receptacles of one class
+  /// that hold objects inside (the two doors of a double cabinet) whose recorded positions lie
+  /// within `door_twin_distance_m` of each other horizontally and vertically get one half each of
+  /// their nearly coinciding class-sized boxes, side by side along their front.
+  bool split_door_twins = true;
+  /// Distance (horizontal, and vertical) under which two recorded positions are door twins, metres.
+  double door_twin_distance_m = 0.1;
 };
 
 namespace detail {
@@ -702,6 +709,42 @@ inline void add_blocked_cell_fillers(scene& s, std::size_t n_fixed, double heigh
       detail::shrink_from_free_cells(o.box, f.pivot, s.grid, opt.agent_clearance_m);
     s.objects.push_back(std::move(o));
   }
+  // Door twins: AI2-THOR records the two doors of a double cabinet as two Cabinet objects whose
+  // positions lie a few centimetres apart (FloorPlan403: Cabinet|-01.40|+00.43|+02.87 and
+  // Cabinet|-01.36|+00.43|+02.87; 50 such pairs in 27 scenes of the data folder), so their class-sized
+  // boxes nearly coincide: whichever box is nearer the eye shows the whole front, and an agent that
+  // comes back to "the same cabinet" from another side takes the other door. Each twin gets the half
+  // of the pair's extent along the front on the side of its interaction pose (the openable file:
+  // where ALFRED's expert stood to open it), or of its position when the poses do not differ there.
+  if (opt.split_door_twins)
+    for (std::size_t i = 0; i < n_fixed; ++i)
+      for (std::size_t j = i + 1; j < n_fixed; ++j) {
+        auto& a = s.objects[i];
+        auto& b = s.objects[j];
+        if (a.cls != b.cls || !a.openable || !b.openable || a.holds != holding::inside || b.holds != holding::inside)
+          continue;
+        const vec3 pa = fixed[i].pivot, pb = fixed[j].pivot;
+        if (std::hypot(pa.x - pb.x, pa.z - pb.z) >= opt.door_twin_distance_m || std::abs(pa.y - pb.y) >= opt.door_twin_distance_m)
+          continue;
+        const bool along_x = a.opening == face::pos_z || a.opening == face::neg_z;  // the front runs along x
+        const auto coord = [along_x](vec3 v) { return along_x ? v.x : v.z; };
+        double ka = coord(pa), kb = coord(pb);
+        if (fixed[i].open_pose && fixed[j].open_pose) {
+          const double oa = (*fixed[i].open_pose)[along_x ? 0 : 1], ob = (*fixed[j].open_pose)[along_x ? 0 : 1];
+          if (std::abs(oa - ob) > 0.01) ka = oa, kb = ob;
+        }
+        auto& lo_box = ka <= kb ? a.box : b.box;
+        auto& hi_box = ka <= kb ? b.box : a.box;
+        double& lo_min = along_x ? lo_box.lo.x : lo_box.lo.z;
+        double& lo_max = along_x ? lo_box.hi.x : lo_box.hi.z;
+        double& hi_min = along_x ? hi_box.lo.x : hi_box.lo.z;
+        double& hi_max = along_x ? hi_box.hi.x : hi_box.hi.z;
+        const double from = std::min(lo_min, hi_min), to = std::max(lo_max, hi_max), mid = (from + to) / 2;
+        lo_min = from;
+        lo_max = mid;
+        hi_min = mid;
+        hi_max = to;
+      }
   for (std::size_t i = 0; i < poses.size(); ++i) {
     bool dup = false;
     for (const auto& o : s.objects) dup = dup || o.id == pose_ids[i];
