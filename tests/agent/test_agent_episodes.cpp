@@ -98,10 +98,25 @@ void use_films_map(film::agent_config& c) { c.grid = film::grid_geometry{}; }
 // Runs the film+ agent (configured further by `edit`) with `Perception` as depth estimator and
 // segmenter (made by `perception(seed)`) and gt language on the imported episode through
 // `make_env(sim)`; returns the task name.
+// How the episode's world is built: the importer's and the simulator's options.
+struct world_options {
+  film::sim::import_options import{};
+  film::sim::simulator_options sim{};
+};
+// The world as film::sim built it before the nineteenth session, where a target inside a closed
+// receptacle could be seen: drawn where its box sticks out of the receptacle's (draw_shut_in), and
+// the two doors of a double cabinet in one box each (no split_door_twins).
+world_options see_through_world() {
+  world_options w;
+  w.import.split_door_twins = false;
+  w.sim.draw_shut_in = true;
+  return w;
+}
 template <class Perception, class MakePerception, class Edit, class MakeEnv>
 std::string run_film_plus_with(MakePerception&& perception, const std::filesystem::path& traj,
-                               const std::filesystem::path& alfred, std::uint64_t seed, Edit&& edit, MakeEnv&& make_env) {
-  const auto ep = film::sim::import_alfred(traj, alfred / "layouts");
+                               const std::filesystem::path& alfred, std::uint64_t seed, Edit&& edit, MakeEnv&& make_env,
+                               const world_options& world = {}) {
+  const auto ep = film::sim::import_alfred(traj, alfred / "layouts", world.import);
   auto cfg = film::presets::film_sim();
   constexpr bool learned = std::is_same_v<Perception, film::degraded_perception>;  // as film_eval --perception degraded
   film::presets::enable_film_plus(cfg, learned ? film::presets::depth_source::learned : film::presets::depth_source::ground_truth);
@@ -110,7 +125,7 @@ std::string run_film_plus_with(MakePerception&& perception, const std::filesyste
   film::agent<Perception, Perception, film::testing::instruction_parser_archetype, film::receptacle_prior_search<8>> a(
       perception(seed), perception(seed), film::testing::instruction_parser_archetype{}, film::receptacle_prior_search<8>{},
       cfg);
-  film::sim::simulator sim(ep.start);
+  film::sim::simulator sim(ep.start, world.sim);
   auto env = make_env(sim);
   (void)film::run_episode(env, a, ep.start.goal.sentence, film::instruction_of(ep.start.goal), seed);
   return ep.task;
@@ -124,10 +139,10 @@ film::degraded_perception degraded_perception_seeded(std::uint64_t seed) {
 // run_film_plus_with() with ground-truth perception.
 template <class Edit, class MakeEnv>
 std::string run_film_plus(const std::filesystem::path& traj, const std::filesystem::path& alfred, std::uint64_t seed,
-                          Edit&& edit, MakeEnv&& make_env) {
+                          Edit&& edit, MakeEnv&& make_env, const world_options& world = {}) {
   return run_film_plus_with<film::ground_truth_perception>([](std::uint64_t) { return film::ground_truth_perception{}; },
                                                             traj, alfred, seed, std::forward<Edit>(edit),
-                                                            std::forward<MakeEnv>(make_env));
+                                                            std::forward<MakeEnv>(make_env), world);
 }
 
 // The traj_data.json files of the named trials of an ALFRED split (each must exist).
@@ -376,16 +391,30 @@ struct goal_env {
   }
 };
 
+// Passes every step to the simulator and counts in `refused` the interactions it refuses because
+// the target is not visible from where the agent stands (beyond the visibility distance).
+struct not_visible_env {
+  film::sim::simulator& sim;
+  std::size_t& refused;
+  film::observation reset() { return sim.reset(); }
+  film::step_result step(const film::action& a) {
+    film::step_result r = sim.step(a);
+    if (!r.success && r.error.find("is not visible (nearest pixel at") != std::string::npos) ++refused;
+    return r;
+  }
+};
+
 // Successful film+ episodes (goal_env) on `trajs` with a rule on and off: `edit(config, on)`
 // switches it (rule_on_and_off()).
 template <class Edit>
 std::pair<rule_run, rule_run> successes_on_and_off(const std::vector<std::filesystem::path>& trajs,
-                                                   const std::filesystem::path& alfred, std::uint64_t base, Edit&& edit) {
+                                                   const std::filesystem::path& alfred, std::uint64_t base, Edit&& edit,
+                                                   const world_options& world = {}) {
   return rule_on_and_off(trajs, base, [&](const auto& traj, std::uint64_t seed, bool on) {
     bool success = false;
     const std::string task = run_film_plus(
         traj, alfred, seed, [&](film::agent_config& c) { edit(c, on); },
-        [&](film::sim::simulator& sim) { return goal_env{sim, success}; });
+        [&](film::sim::simulator& sim) { return goal_env{sim, success}; }, world);
     return std::pair{std::size_t{success ? 1u : 0u}, task};
   });
 }
@@ -425,20 +454,23 @@ TEST_CASE("agent episodes: a target seen inside a closed microwave is picked up 
           "[agent][e2e][data]") {
   const auto alfred = film::testing::alfred_data_dir();
   FILM_REQUIRE_DATA(alfred, "ALFRED data");
-  // valid_seen trajectories whose first target (a mug, an apple) starts inside the closed microwave
-  // and is seen there: every Pickup fails until ALFRED's 10-failure limit (eleventh session).
+  // A valid_seen trajectory whose apple starts inside the closed microwave and sticks out of its box:
+  // film::sim drew it until the nineteenth session, so it was seen there, and every Pickup failed
+  // until ALFRED's 10-failure limit (eleventh session). film::sim now hides it (AI2-THOR's door
+  // does), so the rule is tested in the world where a target is seen inside (see_through_world()).
+  // (The eleventh session's second trajectory, Knife-Mug-DiningTable-27, first put its knife into
+  // the mug inside the closed microwave, which film::sim now refuses.)
   const std::vector<std::string> trials{
-      "pick_and_place_with_movable_recep-Knife-Mug-DiningTable-27/trial_T20190913_113749_095745",
       "pick_cool_then_place_in_recep-Apple-None-CounterTop-14/trial_T20190909_044933_815840"};
   const auto trajs = valid_seen_trajectories(*alfred, trials);
   const auto base = film::testing::test_seed(23);
   INFO("base seed " << base);
-  const auto [with, without] = successes_on_and_off(trajs, *alfred, base, [](film::agent_config& c, bool on) {
-    if (!on) c.search_inside_after_failed_pickups = 0;
-  });
-  INFO("successful episodes of 2: with the rule " << with.count << with.tasks << "; without " << without.count
+  const auto [with, without] = successes_on_and_off(
+      trajs, *alfred, base, [](film::agent_config& c, bool on) { if (!on) c.search_inside_after_failed_pickups = 0; },
+      see_through_world());
+  INFO("successful episodes of 1: with the rule " << with.count << with.tasks << "; without " << without.count
        << without.tasks);
-  CHECK(with.count == 2);     // film_eval (eleventh session): all 6 annotations succeed
+  CHECK(with.count == 1);     // film_eval (eleventh session): its 3 annotations succeed
   CHECK(without.count == 0);  // the Pickups fail until the failure limit
 }
 
@@ -520,6 +552,28 @@ TEST_CASE("agent episodes: a lamp deleted while cycling is readmitted once it is
   CHECK(without.count == 0);  // each waits at the lamp until the step limit
 }
 
+TEST_CASE("agent episodes: the movable receptacle picked up is the one the object was just put into "
+          "(pick_up_receptacle_put_into)",
+          "[agent][e2e][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  // train trajectories (nineteenth session) with two plates side by side: the object goes into one,
+  // and FILM's consecutive Pickup takes the largest plate in view, the other one.
+  const std::vector<std::string> trials{
+      "pick_and_place_with_movable_recep-CellPhone-Plate-SideTable-211/trial_T20190908_012205_528141",
+      "pick_and_place_with_movable_recep-CreditCard-Plate-Shelf-214/trial_T20190906_182116_445685"};
+  const auto trajs = split_trajectories(*alfred, "train", trials);
+  const auto base = film::testing::test_seed(47);
+  INFO("base seed " << base);
+  const auto [with, without] = successes_on_and_off(trajs, *alfred, base, [](film::agent_config& c, bool on) {
+    c.pick_up_receptacle_put_into = on;
+  });
+  INFO("successful episodes of 2: with the rule " << with.count << with.tasks << "; without " << without.count
+       << without.tasks);
+  CHECK(with.count == 2);     // film_eval: the 9 annotations of the two trajectories succeed
+  CHECK(without.count == 0);  // the other plate goes onto the receptacle
+}
+
 TEST_CASE("agent episodes: a receptacle seen out of reach where the planner stops is walked to "
           "(approach_seen_target_moves)",
           "[agent][e2e][data]") {
@@ -573,15 +627,17 @@ TEST_CASE("agent episodes: a target seen inside a closed cabinet is picked up af
           "[agent][e2e][data]") {
   const auto alfred = film::testing::alfred_data_dir();
   FILM_REQUIRE_DATA(alfred, "ALFRED data");
-  // A valid_seen trajectory whose spray bottle lies in a closed low cabinet and is segmented in
-  // view: every Pickup fails ("inside the closed Cabinet") until the failure limit (twelfth session).
+  // A valid_seen trajectory whose spray bottle lies in a closed low cabinet and, drawn where it
+  // sticks out of the box (see_through_world(): film::sim before the nineteenth session), is
+  // segmented in view: every Pickup fails ("inside the closed Cabinet") until the failure limit
+  // (twelfth session).
   const std::vector<std::string> trials{"pick_two_obj_and_place-SprayBottle-None-Toilet-402/trial_T20190910_222914_814642"};
   const auto trajs = valid_seen_trajectories(*alfred, trials);
   const auto base = film::testing::test_seed(37);
   INFO("base seed " << base);
-  const auto [with, without] = successes_on_and_off(trajs, *alfred, base, [](film::agent_config& c, bool on) {
-    if (!on) c.failed_pickup_receptacles.clear();
-  });
+  const auto [with, without] = successes_on_and_off(
+      trajs, *alfred, base, [](film::agent_config& c, bool on) { if (!on) c.failed_pickup_receptacles.clear(); },
+      see_through_world());
   INFO("successful episodes of 1: with the rule " << with.count << with.tasks << "; without " << without.count
        << without.tasks);
   CHECK(with.count == 1);
@@ -606,17 +662,19 @@ TEST_CASE("agent episodes: with learned depth, film+ interacts from within ALFRE
   const auto trajs = valid_seen_trajectories(*alfred, trials);
   const auto base = film::testing::test_seed(43);
   INFO("base seed " << base);
+  // Counted: interactions the environment refuses as not visible, the failure this rule is for (the
+  // episodes' success also depends on what else the noisy perception does on the way).
   const auto [with, without] = rule_on_and_off(trajs, base, [&](const auto& traj, std::uint64_t seed, bool on) {
-    bool success = false;
+    std::size_t refused = 0;
     const std::string task = run_film_plus_with<film::degraded_perception>(
         degraded_perception_seeded, traj, *alfred, seed,
         [&](film::agent_config& c) { c.automaton.visibility_distance_m = on ? c.automaton.visibility_distance_m : 1.5; },
-        [&](film::sim::simulator& sim) { return goal_env{sim, success}; });
-    return std::pair{std::size_t{success ? 1u : 0u}, task};
+        [&](film::sim::simulator& sim) { return not_visible_env{sim, refused}; });
+    return std::pair{refused, task};
   });
-  INFO("successful episodes of 6: at " << film::presets::film_plus_learned_depth_visibility_m << " m " << with.count
-       << with.tasks << "; at 1.5 m " << without.count << without.tasks);
-  CHECK(with.count > without.count);
+  INFO("interactions refused as not visible over 6 episodes: at " << film::presets::film_plus_learned_depth_visibility_m
+       << " m " << with.count << with.tasks << "; at 1.5 m " << without.count << without.tasks);
+  CHECK(with.count < without.count);
 }
 
 TEST_CASE("agent episodes: with film's parser, a misread class the scene lacks gives way to the next reading "

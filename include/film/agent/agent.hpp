@@ -164,6 +164,8 @@ class agent {
     holding_ = false;
     open_mask_.clear();
     put_mask_.clear();
+    put_target_mask_.clear();
+    put_view_ = false;
     // Per-episode category set (FILM_SPEC §1.9) and class aliases (DeskLamp → FloorLamp, …).
     std::vector<class_id> cats = valid_instruction_ ? instruction_categories(instruction_) : std::vector<class_id>{};
     std::vector<class_id> map_cats = film_episode_categories(cats);
@@ -303,10 +305,13 @@ class agent {
         prev_labels_ = labels_;  // the frame the put was chosen on
         if (cfg_.put_cells_from_frame_change) put_before_rgb_ = prev_rgb_;
       }
+      put_view_ = cfg_.pick_up_receptacle_put_into;
+      if (put_view_) put_target_mask_ = last_action_.mask;  // the receptacle's pixels on the put's frame
       put_mask_.assign(r.obs.height_px * r.obs.width_px, 0);
       (void)put_mask_from_frames(prev_rgb_view(), r.obs.rgb_image(),
                                  make_view(put_mask_.data(), r.obs.height_px, r.obs.width_px), frame_ws_);
     }
+    if (!is_interaction(last_action_.kind)) put_view_ = false;  // the view of the put is gone
     if (rep.success && last_action_.kind == action_kind::open_object) {
       open_mask_ = last_action_.mask;
       if (std::find(open_classes_.begin(), open_classes_.end(), e.target) == open_classes_.end()) open_classes_.push_back(e.target);
@@ -542,6 +547,7 @@ class agent {
         if (!on_cells_[k]) counts_[k] = 0;
     }
     if (restricts_to_first(cls)) keep_instances_on(want, first_cells_);
+    if (put_view_ && !holding_ && cls == put_receptacle_) keep_most_overlapping(want, put_target_mask_);
     const auto best = static_cast<std::int32_t>(std::max_element(counts_.begin(), counts_.end()) - counts_.begin());
     if (counts_[static_cast<std::size_t>(best)] == 0) return;
     for (std::size_t i = 0; i < n; ++i) out[i] = (labels_[i] == want && instances_[i] == best) ? 1 : 0;
@@ -587,6 +593,18 @@ class agent {
                         });
     on_cells_.assign(counts_.size(), 0);
     for (std::size_t k = 0; k < counts_.size(); ++k) on_cells_[k] = seen_[k] > 0 && 2 * hits_[k] > seen_[k];
+  }
+  /// agent_config::pick_up_receptacle_put_into: keeps (in counts_) only the instance of `want` with
+  /// the most pixels in `mask` (a frame mask of the same view); FILM's rule when none has any.
+  void keep_most_overlapping(class_id want, const std::vector<std::uint8_t>& mask) {
+    if (mask.size() != labels_.size() || counts_.empty()) return;
+    hits_.assign(counts_.size(), 0);
+    for (std::size_t i = 0; i < labels_.size(); ++i)
+      if (mask[i] != 0 && labels_[i] == want && instances_[i] >= 0) ++hits_[static_cast<std::size_t>(instances_[i])];
+    const auto best = static_cast<std::size_t>(std::max_element(hits_.begin(), hits_.end()) - hits_.begin());
+    if (hits_[best] == 0) return;
+    for (std::size_t k = 0; k < counts_.size(); ++k)
+      if (k != best) counts_[k] = 0;
   }
   /// agent_config::exclude_placed_from_view: drops (counts_[k] = 0) the instances of `want` that lie
   /// on the placed object's cells.
@@ -1127,6 +1145,10 @@ class agent {
   std::vector<float> depth_buf_;
   std::vector<std::int32_t> labels_, instances_;
   std::vector<std::uint8_t> prev_rgb_, open_mask_, put_mask_;
+  // agent_config::pick_up_receptacle_put_into: the last put's interaction mask, and whether the
+  // agent still sees the view it was chosen on (no move, turn or look since).
+  std::vector<std::uint8_t> put_target_mask_;
+  bool put_view_ = false;
   std::vector<std::uint8_t> mask_buf_;     // frame_target_mask(): the mask of mask_class_ in this frame
   std::optional<class_id> mask_class_;     // nullopt: mask_buf_ is stale
   std::vector<std::size_t> counts_;

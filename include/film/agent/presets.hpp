@@ -96,6 +96,13 @@ struct agent_config {
   /// rules when none is (the region deleted after a look-around, or no instance there in view).
   /// Without it the second object often goes into another drawer or cabinet of the same class.
   bool place_second_with_first = false;
+  /// Not in FILM (false = FILM: the largest instance of the class in view, §5.2). When the agent picks
+  /// up an instance of the class it has just put the held object into, without a move, turn or look
+  /// since that put (pick_and_place_with_movable_recep: the plate, mug or box right after the object
+  /// went into it), the target in view is the instance whose pixels overlap the put's interaction
+  /// mask most. Without it FILM's consecutive Pickup takes the largest instance in view, which is
+  /// often another plate beside the one that holds the object; the goal then lacks the object.
+  bool pick_up_receptacle_put_into = false;
   /// Not in FILM (false = FILM: a class is found only through its map channel, §2.4). The current
   /// target's largest instance in each frame is also projected (its pixels by the agent's own depth,
   /// camera and pose) into a sighting plane that counts as the target's region, so a target FILM's
@@ -237,7 +244,7 @@ inline constexpr double film_plus_learned_depth_visibility_m = 1.4;
 /// `waive_centring_after_failed_side_steps` = 2 and `approach_seen_target_moves` = 4 (docs/subtask.md),
 /// `visibility_capsule_distance`, `exclude_placed_from_view` with `put_cells_from_frame_change`,
 /// `repick_from_state_receptacle`, `walk_around_hidden_put`, `readmit_deleted_after_m` = 1,
-/// `readmit_deleted_when_visible`, `place_second_with_first`, `target_sighting`,
+/// `readmit_deleted_when_visible`, `place_second_with_first`, `pick_up_receptacle_put_into`, `target_sighting`,
 /// `search_inside_receptacles` = {Fridge, Microwave}
 /// with `search_inside_after_failed_pickups` = 2 and `failed_pickup_receptacles` = {Cabinet, Drawer},
 /// `reparse_alternatives` = 10 after `reparse_after_decisions` = 400 (docs/agent.md), and the planner's
@@ -263,6 +270,7 @@ inline void enable_film_plus(agent_config& c, depth_source depth = depth_source:
   c.readmit_deleted_after_m = 1.0;
   c.readmit_deleted_when_visible = true;
   c.place_second_with_first = true;
+  c.pick_up_receptacle_put_into = true;
   c.target_sighting = true;
   c.search_inside_receptacles = {alfred_class("Fridge"), alfred_class("Microwave")};
   c.search_inside_after_failed_pickups = 2;
