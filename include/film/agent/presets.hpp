@@ -137,12 +137,13 @@ struct agent_config {
   std::size_t search_inside_give_up_decisions = 60;
   /// search_inside_receptacles: Pickups of the current subtask's target that may fail before the
   /// agent opens a receptacle of that list whose map region touches (within one cell) the target's
-  /// region: the target is seen but lies inside the closed receptacle (a mug behind a microwave's
-  /// glass). 0 = never. film+ uses 2. Neither this nor the unseen-target rule opens a class the
-  /// agent opened and has not closed since.
+  /// region: the target is seen but lies inside the closed receptacle (a mug behind a see-through
+  /// door; film::sim hides what closed receptacles hold unless `sim::simulator_options::draw_shut_in`).
+  /// 0 = never. film+ uses 2. Neither this nor the unseen-target rule opens a class the agent opened
+  /// and has not closed since.
   std::size_t search_inside_after_failed_pickups = 0;
   /// search_inside_after_failed_pickups: classes that rule may open besides
-  /// search_inside_receptacles (a spray bottle seen through a gap of a closed cabinet). Only the
+  /// search_inside_receptacles (a spray bottle seen in a closed cabinet). Only the
   /// failed-pickup rule opens them: searching every cabinet for an unseen target would cost more
   /// than it finds. film+: {Cabinet, Drawer}.
   std::vector<class_id> failed_pickup_receptacles{};
