@@ -13,9 +13,10 @@
 /// Geometry rules (`build_geometry`): structures and active, not-held objects are boxes; a receptacle
 /// that holds objects `inside` is a shell of five thin panels open on its `opening` face — except an
 /// openable one while it is closed, which is solid, so the contents of closed receptacles are hidden;
-/// an object shut in a closed receptacle (`scene::is_shut_in`) is not drawn at all, so a part that sticks out of the box (imported boxes have class-typical sizes) does
-/// not show it either. Open doors are not drawn; the held object and its contents are not drawn (FILM masks the held
-/// object out of depth anyway).
+/// an object shut in a closed receptacle (`scene::is_shut_in`) is not drawn at all, so a part that
+/// sticks out of the box (imported boxes have class-typical sizes) does not show it either. Open
+/// doors are not drawn; the held object and its contents are not drawn (FILM masks the held object
+/// out of depth anyway).
 #pragma once
 
 #include <algorithm>
