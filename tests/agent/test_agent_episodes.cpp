@@ -95,9 +95,6 @@ std::vector<std::filesystem::path> valid_seen_trajectories(const std::filesystem
 // the larger map the agent takes other paths through these episodes, where the traced failure
 // no longer occurs either way.
 void use_films_map(film::agent_config& c) { c.grid = film::grid_geometry{}; }
-// Runs the film+ agent (configured further by `edit`) with `Perception` as depth estimator and
-// segmenter (made by `perception(seed)`) and gt language on the imported episode through
-// `make_env(sim)`; returns the task name.
 // How the episode's world is built: the importer's and the simulator's options.
 struct world_options {
   film::sim::import_options import{};
@@ -112,6 +109,9 @@ world_options see_through_world() {
   w.sim.draw_shut_in = true;
   return w;
 }
+// Runs the film+ agent (configured further by `edit`) with `Perception` as depth estimator and
+// segmenter (made by `perception(seed)`) and gt language on the imported episode (built as `world`
+// says) through `make_env(sim)`; returns the task name.
 template <class Perception, class MakePerception, class Edit, class MakeEnv>
 std::string run_film_plus_with(MakePerception&& perception, const std::filesystem::path& traj,
                                const std::filesystem::path& alfred, std::uint64_t seed, Edit&& edit, MakeEnv&& make_env,
@@ -470,7 +470,7 @@ TEST_CASE("agent episodes: a target seen inside a closed microwave is picked up 
       see_through_world());
   INFO("successful episodes of 1: with the rule " << with.count << with.tasks << "; without " << without.count
        << without.tasks);
-  CHECK(with.count == 1);     // film_eval (eleventh session): its 3 annotations succeed
+  CHECK(with.count == 1);
   CHECK(without.count == 0);  // the Pickups fail until the failure limit
 }
 
@@ -615,7 +615,7 @@ TEST_CASE("agent episodes: a lamp beyond FILM's 12 m map is mapped on film+'s 16
   const auto base = film::testing::test_seed(47);
   INFO("base seed " << base);
   const auto [with, without] = successes_on_and_off(trajs, *alfred, base, [](film::agent_config& c, bool on) {
-    if (!on) c.grid = film::grid_geometry{};  // FILM's 240 x 240 cells of 5 cm
+    if (!on) use_films_map(c);  // FILM's 240 x 240 cells of 5 cm
   });
   INFO("successful episodes of 3: on the 16 m map " << with.count << with.tasks << "; on FILM's " << without.count
        << without.tasks);
