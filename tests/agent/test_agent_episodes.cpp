@@ -302,31 +302,36 @@ TEST_CASE("agent episodes: pick_two puts the second object into the receptacle o
 }
 
 namespace {
-// After a put into a SinkBasin: whether the next successful pickup took another object of the same
-// class although the one put there was in view.
+// Counts (into `wrong`) the pickups right after a put into one of `receptacles` that took another
+// object of the put object's class than the one put there; with `only_if_visible`, only those at
+// which the one put there was in view.
 struct repick_env {
   film::sim::simulator& sim;
   std::size_t& wrong;
-  std::string put_id;
-  bool after_basin_put = false;
+  std::vector<std::string_view> receptacles;
+  bool only_if_visible = true;
+  std::string put_id{};
+  bool after_put = false;
   film::observation reset() { return sim.reset(); }
   film::step_result step(const film::action& a) {
     const auto& st = sim.state();
     const std::int32_t held = st.agent.held;
-    const bool put_visible = after_basin_put && a.kind == film::action_kind::pickup_object &&
+    const bool put_visible = after_put && a.kind == film::action_kind::pickup_object &&
                              std::isfinite(sim.nearest_distance(st.find(put_id)));
     film::step_result r = sim.step(a);
+    const auto& objects = sim.state().objects;
     if (r.success && a.kind == film::action_kind::put_object && held >= 0) {
-      const auto& o = sim.state().objects[static_cast<std::size_t>(held)];
-      after_basin_put = o.parent >= 0 && film::alfred_class_name(sim.state().objects[static_cast<std::size_t>(o.parent)].cls) == "SinkBasin";
+      const auto& o = objects[static_cast<std::size_t>(held)];
+      const std::string_view into = o.parent >= 0 ? film::alfred_class_name(objects[static_cast<std::size_t>(o.parent)].cls) : "";
+      after_put = std::find(receptacles.begin(), receptacles.end(), into) != receptacles.end();
       put_id = o.id;
     }
-    if (r.success && a.kind == film::action_kind::pickup_object && after_basin_put) {
-      const auto& took = sim.state().objects[static_cast<std::size_t>(sim.state().agent.held)];
-      if (put_visible && took.cls == sim.state().objects[static_cast<std::size_t>(sim.state().find(put_id))].cls &&
+    if (r.success && a.kind == film::action_kind::pickup_object && after_put) {
+      const auto& took = objects[static_cast<std::size_t>(sim.state().agent.held)];
+      if ((put_visible || !only_if_visible) && took.cls == objects[static_cast<std::size_t>(sim.state().find(put_id))].cls &&
           took.id != put_id)
         ++wrong;
-      after_basin_put = false;
+      after_put = false;
     }
     return r;
   }
@@ -345,13 +350,53 @@ TEST_CASE("agent episodes: after washing, the agent picks up the object it washe
     std::size_t wrong = 0;
     const std::string task = run_film_plus(
         traj, *alfred, seed, [&](film::agent_config& c) { c.repick_from_state_receptacle = on; },
-        [&](film::sim::simulator& sim) { return repick_env{sim, wrong, {}, false}; });
+        [&](film::sim::simulator& sim) { return repick_env{sim, wrong, {"SinkBasin"}}; });
     return std::pair{wrong, task};
   });
   INFO("pickups of another instance while the washed one was in view: with the rule " << with.count << with.tasks
        << "; without " << without.count << without.tasks);
   CHECK(with.count == 0);
   CHECK(without.count > 0);  // the case exists (e.g. a second butter knife beside the basin)
+}
+
+TEST_CASE("agent episodes: under degraded perception, the object picked up after heating, cooling or washing is the "
+          "one put there (repick_from_state_receptacle)",
+          "[agent][e2e][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  // valid_seen sliced tasks where film_eval --perception degraded (--seed 1: episodes 422, 423,
+  // 601 and 660, twentieth session) took another slice after the state change: the segmenter had
+  // missed slices on the counter on the frame before the put, so they counted as where the put
+  // object appeared, or none lay where it appeared and FILM's rule took the largest slice in view.
+  struct trial {
+    std::string name;
+    std::size_t annotation, episode;
+  };
+  const std::vector<trial> trials{
+      {"pick_clean_then_place_in_recep-LettuceSliced-None-Fridge-19/trial_T20190909_010452_388275", 1, 422},
+      {"pick_clean_then_place_in_recep-LettuceSliced-None-Fridge-19/trial_T20190909_010452_388275", 2, 423},
+      {"pick_heat_then_place_in_recep-AppleSliced-None-Fridge-18/trial_T20190911_045200_839773", 0, 601},
+      {"pick_heat_then_place_in_recep-PotatoSliced-None-GarbageCan-15/trial_T20190908_042418_987263", 2, 660}};
+  std::size_t with = 0, without = 0;
+  std::string tasks;
+  for (const trial& t : trials) {
+    const auto traj = valid_seen_trajectories(*alfred, std::vector<std::string>{t.name}).front();
+    world_options world;
+    world.import.annotation = t.annotation;
+    for (const bool on : {true, false}) {
+      std::size_t wrong = 0;
+      (void)run_film_plus_with<film::degraded_perception>(
+          degraded_perception_seeded, traj, *alfred, film::derive_seed(1, t.episode),
+          [&](film::agent_config& c) { c.repick_from_state_receptacle = on; },
+          [&](film::sim::simulator& sim) { return repick_env{sim, wrong, {"SinkBasin", "Microwave", "Fridge"}, false}; },
+          world);
+      (on ? with : without) += wrong;
+      if (wrong > 0) tasks += " " + std::to_string(t.episode) + (on ? " (with)" : " (without)");
+    }
+  }
+  INFO("another instance picked up after the state change:" << tasks);
+  CHECK(with == 0);
+  CHECK(without > 0);  // FILM's rule takes the largest instance in view
 }
 
 TEST_CASE("agent episodes: a target FILM's mapping never registers is approached from its sightings (target_sighting)",

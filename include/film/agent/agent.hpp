@@ -539,8 +539,7 @@ class agent {
     if (cfg_.exclude_placed_from_view && puts_done_ > 0 && cls == instruction_.object_target &&
         instruction_.type == task_type::pick_two_obj_and_place)
       drop_placed_instances(want);
-    if (cfg_.repick_from_state_receptacle && put_class_ >= 0 && cls == put_class_ && changes_state(put_receptacle_))
-      keep_instances_in_receptacle(want);
+    if (repicks_changed_object(cls)) keep_instances_in_receptacle(want);
     if (hidden_repick(cls)) {  // agent_config::walk_around_hidden_put: only an instance in the receptacle
       instances_on(want, hidden_zone_);
       for (std::size_t k = 0; k < counts_.size(); ++k)
@@ -613,9 +612,26 @@ class agent {
     for (std::size_t k = 0; k < counts_.size(); ++k)
       if (on_cells_[k]) counts_[k] = 0;
   }
-  /// agent_config::repick_from_state_receptacle: when an instance of `want` lies where the put
-  /// object appeared (put_cells_), drops every other instance.
-  void keep_instances_in_receptacle(class_id want) { keep_instances_on(want, put_cells_); }
+  /// agent_config::repick_from_state_receptacle: whether a pickup of `cls` now takes the object
+  /// whose state the last put changed (a heat, cool or clean task; pick_two_obj_and_place's second
+  /// object is another instance, even when the first went into a fridge).
+  [[nodiscard]] bool repicks_changed_object(class_id cls) const noexcept {
+    const task_type t = instruction_.type;
+    return cfg_.repick_from_state_receptacle && put_class_ >= 0 && cls == put_class_ && changes_state(put_receptacle_) &&
+           (t == task_type::pick_heat_then_place_in_recep || t == task_type::pick_cool_then_place_in_recep ||
+            t == task_type::pick_clean_then_place_in_recep);
+  }
+  /// agent_config::repick_from_state_receptacle: only the instances of `want` that lie where the put
+  /// object appeared (put_cells_). When it appeared somewhere but no instance in view lies there,
+  /// none: another instance of the class has not changed state, so picking it up can only fail the
+  /// goal (with learned perception the object is often missed on one frame and found on the next).
+  /// With no such cells (the put left it out of view: walk_around_hidden_put), FILM's rule.
+  void keep_instances_in_receptacle(class_id want) {
+    if (std::find(put_cells_.begin(), put_cells_.end(), std::uint8_t{1}) == put_cells_.end()) return;
+    instances_on(want, put_cells_);
+    for (std::size_t k = 0; k < counts_.size(); ++k)
+      if (!on_cells_[k]) counts_[k] = 0;
+  }
   /// When an instance of `want` lies on `cells` (instances_on()), drops every other instance.
   void keep_instances_on(class_id want, const std::vector<std::uint8_t>& cells) {
     instances_on(want, cells);
@@ -666,6 +682,7 @@ class agent {
   /// After a put into a state-changing receptacle (SinkBasin, Microwave, Fridge), once the frame
   /// after the put is perceived: the map cells of the pixels segmented as the put object's class
   /// that were not that class in the frame before (prev_labels_) — where the object appeared.
+  /// With agent_config::put_cells_from_frame_change, only those pixels whose colour changed too.
   void mark_put_object() {
     put_cells_.assign(map_.plane_size(), 0);
     const class_id want = static_cast<std::size_t>(put_class_) < vocabulary_size ? alias_[static_cast<std::size_t>(put_class_)] : put_class_;
@@ -676,14 +693,19 @@ class agent {
       put_cells_[map_.geometry().index(c)] = 1;
       any = true;
     };
-    for_each_pixel_cell([&](std::size_t i) { return labels_[i] == want && prev_labels_[i] != want; }, mark);
+    // prev_rgb_ is the frame after the put here, put_before_rgb_ the one it was chosen on.
+    const bool frames = cfg_.put_cells_from_frame_change && put_before_rgb_.size() == prev_rgb_.size();
+    const auto changed = [&](std::size_t i) {
+      return put_before_rgb_[3 * i] != prev_rgb_[3 * i] || put_before_rgb_[3 * i + 1] != prev_rgb_[3 * i + 1] ||
+             put_before_rgb_[3 * i + 2] != prev_rgb_[3 * i + 2];
+    };
+    // A segmenter that missed an instance on the frame before (learned perception) makes it look
+    // new; where the object appeared, the colour changed as well.
+    for_each_pixel_cell([&](std::size_t i) { return labels_[i] == want && prev_labels_[i] != want && (!frames || changed(i)); },
+                        mark);
     // agent_config::put_cells_from_frame_change: the segmenter did not label the object where it
     // appeared (missed, eroded, mostly out of view); the pixels whose colour changed are where it is.
-    if (!any && cfg_.put_cells_from_frame_change && put_before_rgb_.size() == prev_rgb_.size())
-      for_each_pixel_cell([&](std::size_t i) {
-        return put_before_rgb_[3 * i] != prev_rgb_[3 * i] || put_before_rgb_[3 * i + 1] != prev_rgb_[3 * i + 1] ||
-               put_before_rgb_[3 * i + 2] != prev_rgb_[3 * i + 2];
-      }, mark);
+    if (!any && frames) for_each_pixel_cell(changed, mark);
   }
 
 

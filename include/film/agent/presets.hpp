@@ -47,17 +47,20 @@ struct agent_config {
   bool exclude_placed_from_view = false;
   /// Not in FILM (false: only the segmenter's labels). Where the object appeared at a put (the
   /// cells `exclude_placed_from_view` and `repick_from_state_receptacle` read) comes from the pixels
-  /// of its class in the frame after the put that were not in the frame before; when there are none
-  /// (the segmenter missed the object in that frame, or it landed mostly out of view), from the
-  /// pixels whose colour changed between the two frames instead.
+  /// of its class in the frame after the put that were not in the frame before and whose colour
+  /// changed between the two frames (an instance the segmenter missed on the frame before is not
+  /// new); when there are none (the segmenter missed the object in that frame, or it landed mostly
+  /// out of view), from the pixels whose colour changed instead.
   bool put_cells_from_frame_change = false;
-  /// Not in FILM (false = FILM: the largest instance in view, §5.2). After a put into a SinkBasin,
-  /// Microwave or Fridge, the pickup of the object put there takes, among the instances in view, one
-  /// whose pixels mostly project onto the cells where the object appeared at the put (pixels of its
-  /// class in the frame after the put that were not in the frame before, projected by the agent's
-  /// own depth, camera and pose), when there is one; otherwise FILM's rule. Without it the
-  /// agent may take another instance of the class next to the receptacle (a second butter knife
-  /// beside the sink, a slice left on the table), whose state did not change.
+  /// Not in FILM (false = FILM: the largest instance in view, §5.2). In a heat, cool or clean task,
+  /// after the put into the SinkBasin, Microwave or Fridge, the pickup of the object put there takes
+  /// only an instance in view whose pixels mostly project onto the cells where the object appeared
+  /// at the put (pixels of its class in the frame after the put that were not in the frame before —
+  /// with `put_cells_from_frame_change`, only those whose colour changed as well — projected by the
+  /// agent's own depth, camera and pose); while none in view does, there is no target in view (any
+  /// other instance has not changed state). FILM's rule when the object appeared out of view (see
+  /// `walk_around_hidden_put`). Without it the agent may take another instance of the class next to
+  /// the receptacle (a second butter knife beside the sink, a slice left on the table).
   bool repick_from_state_receptacle = false;
   /// Not in FILM (false = FILM). After a put into a Fridge or Microwave that left the object out of
   /// view (no pixel of its class appeared: the agent put it in from a solid side of the receptacle,
