@@ -536,6 +536,9 @@ TEST_CASE("agent episodes: an object put into the fridge or microwave out of vie
   INFO("base seed " << base);
   const auto [with, without] = successes_on_and_off(trajs, *alfred, base, [](film::agent_config& c, bool on) {
     c.walk_around_hidden_put = on;
+    // As in the eleventh session: with film+'s look down at a low target (twentieth session) the
+    // heated tomato slice of CounterTop-2 goes in where it stays in view, so the rule is not needed.
+    c.automaton.low_target_looks = 0;
   });
   INFO("successful episodes of 3: with the rule " << with.count << with.tasks << "; without " << without.count
        << without.tasks);

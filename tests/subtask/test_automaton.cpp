@@ -2,6 +2,7 @@
 // §4.4, §2.6, §1.11). The expected sequences are written from the spec, not from the code.
 #include <film/subtask/automaton.hpp>
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -581,6 +582,7 @@ TEST_CASE("automaton: misuse and bad configuration raise specific errors", "[sub
 TEST_CASE("automaton: reason names", "[subtask]") {
   CHECK(film::to_string(decision_reason::move_until_visible) == "move_until_visible");
   CHECK(film::to_string(decision_reason::approach_seen_target) == "approach_seen_target");
+  CHECK(film::to_string(decision_reason::look_down_at_target) == "look_down_at_target");
   CHECK(film::to_string(decision_reason::interact) == "interact");
   CHECK(film::to_string(decision_reason::episode_over) == "episode_over");
   CHECK(film::to_string(decision_reason::consecutive_retry) == "consecutive_retry");
@@ -642,6 +644,69 @@ TEST_CASE("automaton: a successful side step resets the failed-side-step count",
   CHECK(d.a.state().failed_side_steps == 0);
   d.f.ahead_free = false;
   CHECK(d.act().reason == decision_reason::side_step);  // still off-centre: no execution
+}
+
+namespace {
+// Target statistics visible at the centre column with mean row `row` px (of 300).
+film::mask_stats visible_at_row(double row) {
+  film::mask_stats m = visible_at(150);
+  m.mean_row_px = row;
+  return m;
+}
+// Drives `d` (target not in view, the planner at the target) through MoveUntilVisible until the
+// camera is level (its second half looks at 0°); returns whether it got there.
+bool look_around_until_level(driver& d) {
+  d.f.target_on_map = true;
+  d.f.target = absent();
+  d.f.plan = planner_advice::reached_target;
+  for (int k = 0; k < 60; ++k) {
+    d.act();
+    if (std::abs(d.a.state().horizon_deg) < 1.0 && d.a.between_decisions()) return true;
+  }
+  return false;
+}
+}  // namespace
+
+TEST_CASE("automaton: low_target_looks looks down at a target at the bottom of the frame before interacting", "[subtask]") {
+  for (const bool on : {false, true}) {
+    INFO("low_target_looks " << (on ? 2 : 0));
+    film::automaton_config c;
+    c.low_target_looks = on ? 2 : 0;
+    driver d({st("Microwave", action_kind::open_object)}, c);
+    REQUIRE(look_around_until_level(d));
+    d.f.target = visible_at_row(280);  // came into view at the bottom edge
+    auto s = d.act();
+    if (!on) {  // FILM: opens at once, with the camera level
+      CHECK(s.reason == decision_reason::interact);
+      continue;
+    }
+    CHECK(s.reason == decision_reason::look_down_at_target);
+    CHECK(s.act.label() == "LookDown_15");
+    CHECK(d.a.state().horizon_deg == Approx(15.0));
+    d.f.target = visible_at_row(240);  // still low: the second look
+    s = d.act();
+    CHECK(s.reason == decision_reason::look_down_at_target);
+    CHECK(d.a.state().horizon_deg == Approx(30.0));
+    CHECK(d.a.state().low_target_looks == 2);
+    d.f.target = visible_at_row(230);  // the subtask's looks are spent: the interaction
+    s = d.act();
+    CHECK(s.reason == decision_reason::interact);
+    CHECK(s.act.kind == action_kind::open_object);
+  }
+  // Not below the navigation horizon (45°, where the episode starts), not for a target higher up.
+  film::automaton_config c;
+  c.low_target_looks = 2;
+  driver d({st("Microwave", action_kind::open_object)}, c);
+  d.f.target_on_map = true;
+  d.f.plan = planner_advice::move_ahead;
+  CHECK(d.act().reason == decision_reason::navigate);
+  d.f.target = visible_at_row(280);
+  CHECK(d.a.state().horizon_deg == Approx(45.0));
+  CHECK(d.act().reason == decision_reason::interact);
+  driver e({st("Microwave", action_kind::open_object)}, c);
+  REQUIRE(look_around_until_level(e));
+  e.f.target = visible_at_row(200);
+  CHECK(e.act().reason == decision_reason::interact);
 }
 
 TEST_CASE("automaton: approach_seen_target_moves walks toward a centred target out of reach, then looks around", "[subtask]") {

@@ -92,6 +92,7 @@ TEST_CASE("automaton properties: random worlds never exceed the limits nor leave
     c.opposite_side_step = u(g) < 0.8;
     c.check_space_before_side_step = u(g) < 0.8;
     c.approach_seen_target_moves = u(g) < 0.5 ? 4 : 0;
+    c.low_target_looks = u(g) < 0.5 ? 2 : 0;
     film::subtask_automaton a(c);
     const auto& ins = instructions[static_cast<std::size_t>(u(g) * static_cast<double>(instructions.size()))];
     const film::subtask_list list = film::expand(ins);
@@ -108,6 +109,7 @@ TEST_CASE("automaton properties: random worlds never exceed the limits nor leave
       const double r = u(g);
       f.target = r < p_visible ? film::testing::visible_at(col(g))
                                : r < 0.5 + 0.5 * p_visible ? film::testing::far_at(col(g)) : film::testing::absent();
+      if (f.target.pixel_count > 0) f.target.mean_row_px = col(g);  // anywhere in the 300-px frame
       f.ahead_free = u(g) < 0.8;
       if (a.needs_plan(f)) f.plan = static_cast<planner_advice>(static_cast<int>(u(g) * 5.0));
       const film::automaton_step s = a.next(f);

@@ -55,7 +55,7 @@ frame_pair random_frames(std::mt19937& g, int rows, int cols) {
 
 }  // namespace
 
-TEST_CASE("compute_mask_stats: pixel count, mean column and minimum depth over the mask", "[subtask]") {
+TEST_CASE("compute_mask_stats: pixel count, mean column and row, and minimum depth over the mask", "[subtask]") {
   std::vector<std::uint8_t> m(4 * 5, 0);
   std::vector<float> d(4 * 5, 9.0f);
   m[0 * 5 + 1] = 1;  // col 1, depth 2.0
@@ -69,6 +69,7 @@ TEST_CASE("compute_mask_stats: pixel count, mean column and minimum depth over t
                                           film::make_view(static_cast<const float*>(d.data()), 4, 5));
   CHECK(s.pixel_count == 3);
   CHECK_THAT(s.mean_col_px, WithinAbs(3.0, 1e-12));
+  CHECK_THAT(s.mean_row_px, WithinAbs((0.0 + 2.0 + 3.0) / 3.0, 1e-12));
   CHECK_THAT(s.min_depth_m, WithinAbs(0.75, 1e-6));
 
   const auto no_depth = film::compute_mask_stats(film::make_view(static_cast<const std::uint8_t*>(m.data()), 4, 5));

@@ -245,7 +245,8 @@ inline constexpr double film_plus_learned_depth_visibility_m = 1.4;
 /// `film_plus_learned_depth_visibility_m` (docs/agent.md). The map: `film_plus_map_cells` square
 /// (same cell size). The rules: the planner's
 /// `stg_window_fallback` and `turn_on_blocked_diagonal` (docs/planning.md), the automaton's
-/// `waive_centring_after_failed_side_steps` = 2 and `approach_seen_target_moves` = 4 (docs/subtask.md),
+/// `waive_centring_after_failed_side_steps` = 2, `approach_seen_target_moves` = 4 and `low_target_looks` = 2
+/// (docs/subtask.md),
 /// `visibility_capsule_distance`, `exclude_placed_from_view` with `put_cells_from_frame_change`,
 /// `repick_from_state_receptacle`, `walk_around_hidden_put`, `readmit_deleted_after_m` = 1,
 /// `readmit_deleted_when_visible`, `place_second_with_first`, `pick_up_receptacle_put_into`, `target_sighting`,
@@ -266,6 +267,7 @@ inline void enable_film_plus(agent_config& c, depth_source depth = depth_source:
   c.planning.avoid_blocked_moves = true;
   c.automaton.waive_centring_after_failed_side_steps = 2;
   c.automaton.approach_seen_target_moves = 4;
+  c.automaton.low_target_looks = 2;
   c.visibility_capsule_distance = true;
   c.exclude_placed_from_view = true;
   c.put_cells_from_frame_change = true;

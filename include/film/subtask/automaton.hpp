@@ -78,6 +78,7 @@ enum class decision_reason : std::uint8_t {
   rotate_back,           ///< after a failed side step: rotate toward its direction (§5.1 b)
   move_until_visible,    ///< target not visible: look around (§5.1 d, §5.5)
   approach_seen_target,  ///< target in view but too far: MoveAhead toward it (not in FILM, automaton_config)
+  look_down_at_target,   ///< target at the bottom of the frame before an interaction: LookDown (not in FILM, automaton_config)
   interact,              ///< the execute flag was set: the current subtask's interaction (§5.1 step 4)
   consecutive_interact,  ///< the next subtask right after the previous one, without navigating (§4.4)
   consecutive_retry,     ///< a failed consecutive PickupObject retried with the put mask (§4.4)
@@ -86,14 +87,14 @@ enum class decision_reason : std::uint8_t {
 };
 
 /// Number of decision reasons.
-inline constexpr std::size_t decision_reason_count = 14;
+inline constexpr std::size_t decision_reason_count = 15;
 
 /// A short name of a decision reason, e.g. "move_until_visible".
 [[nodiscard]] constexpr std::string_view to_string(decision_reason r) noexcept {
   constexpr std::array<std::string_view, decision_reason_count> names{
       "navigate",         "look_down_up_left",  "search_goal_rotate",   "side_step",         "centred_wait",
-      "move_behind",      "rotate_back",        "move_until_visible",   "approach_seen_target", "interact",
-      "consecutive_interact", "consecutive_retry", "goal_reset",      "episode_over"};
+      "move_behind",      "rotate_back",        "move_until_visible",   "approach_seen_target", "look_down_at_target",
+      "interact",         "consecutive_interact", "consecutive_retry",  "goal_reset",        "episode_over"};
   return names[static_cast<std::size_t>(r)];
 }
 
@@ -156,6 +157,14 @@ struct automaton_config {
   /// few such visits the target is gone from the map for the rest of the episode. A blocked move
   /// ends the subtask's approach moves.
   std::size_t approach_seen_target_moves = 0;
+  /// Not in FILM (0 = off, FILM's rule). When the execute flag is set and the target's mask lies in
+  /// the bottom of the frame (mean row ≥ `low_target_min_row_px`), LookDown by `look_step_deg`
+  /// first — never below `navigation_horizon_deg`, at most this many times per subtask — and
+  /// evaluate the flag again. FILM's look-around (MoveUntilVisible) leaves the camera level where a
+  /// low receptacle came into view at the frame's bottom edge; opened from there, what the agent puts
+  /// into it lands below the frame, and the Pickup after heating finds no mask.
+  std::size_t low_target_looks = 0;
+  double low_target_min_row_px = 225.0;  ///< "bottom of the frame": mean mask row ≥ this, px (300-px frame)
 };
 
 /// What the agent knows at a decision, about the current goal class (target_class()) in the
@@ -221,6 +230,7 @@ struct automaton_state {
   side rotated_after_side_step = side::none; ///< the previous decision rotated back this way (`rotate_aftersidestep`)
   std::size_t failed_side_steps = 0;         ///< consecutive failed side steps for this subtask (not in FILM)
   std::size_t approach_moves = 0;            ///< approach_seen_target moves for this subtask (not in FILM)
+  std::size_t low_target_looks = 0;          ///< look_down_at_target looks for this subtask (not in FILM)
   int look_down_up_left_phase = 0;           ///< 0 none, 1 = B next, 2 = C next (`lookDownUpLeft_count`)
   std::size_t look_down_up_left_used = 0;    ///< routines used for the current search goal (`action_5_count`)
   std::size_t move_until_visible_order = 0;  ///< MoveUntilVisible counter (`move_until_visible_order`)
@@ -516,6 +526,14 @@ class subtask_automaton {
     return f.target_on_map && visible && s_.stop_output && centred;
   }
 
+  // automaton_config::low_target_looks: the target lies in the bottom of the frame, and a look down
+  // stays within the navigation horizon.
+  [[nodiscard]] bool looks_down_at_target(const decision_facts& f) const noexcept {
+    return s_.low_target_looks < cfg_.low_target_looks && f.target.pixel_count > 0 &&
+           f.target.mean_row_px >= cfg_.low_target_min_row_px &&
+           detail::horizon_int(s_.horizon_deg) + cfg_.look_step_deg <= cfg_.navigation_horizon_deg;
+  }
+
   [[nodiscard]] bool near_deg(int target) const noexcept {  // FILM: abs(int(h) − t) < 5
     return std::abs(detail::horizon_int(s_.horizon_deg) - target) < cfg_.horizon_tolerance_deg;
   }
@@ -603,6 +621,14 @@ class subtask_automaton {
         prog_.push(detail::op::interaction(cur.action, s_.consecutive_target, mask_source::put_mask, true));
       s_.consecutive = false;
       s_.execute = false;
+      return;
+    }
+    if (s_.execute && looks_down_at_target(f)) {  // not in FILM (automaton_config::low_target_looks)
+      ++s_.low_target_looks;
+      begin(decision_reason::look_down_at_target);
+      prog_.push(detail::op::look(detail::horizon_int(s_.horizon_deg) + cfg_.look_step_deg));
+      s_.execute = false;
+      s_.evaluate_execute = true;
       return;
     }
     if (s_.execute) {  // §5.1 step 4
@@ -861,6 +887,7 @@ class subtask_automaton {
     s_.look_around_cycles = 0;
     s_.failed_side_steps = 0;
     s_.approach_moves = 0;
+    s_.low_target_looks = 0;
     s_.execute = false;
     s_.evaluate_execute = false;
     if (off_deg(cfg_.navigation_horizon_deg) && !s_.consecutive) {

@@ -28,6 +28,7 @@ struct mask_stats {
   std::size_t pixel_count = 0;                                      ///< on-pixels of the mask
   double mean_col_px = 0.0;                                         ///< mean column of the on-pixels, px (0 = left edge)
   double min_depth_m = std::numeric_limits<double>::infinity();     ///< minimum planar depth over the on-pixels, metres (the agent may replace it by min_capsule_distance())
+  double mean_row_px = 0.0;                                         ///< mean row of the on-pixels, px (0 = top edge; not in FILM's facts)
   friend bool operator==(const mask_stats&, const mask_stats&) = default;
 };
 
@@ -41,19 +42,23 @@ struct mask_stats {
                   "film::compute_mask_stats(): depth shape ", depth.shape[0], "x", depth.shape[1],
                   " differs from the mask shape ", mask.shape[0], "x", mask.shape[1]);
   mask_stats s;
-  double col_sum = 0.0;
+  double col_sum = 0.0, row_sum = 0.0;
   for (std::size_t r = 0; r < mask.shape[0]; ++r) {
     for (std::size_t c = 0; c < mask.shape[1]; ++c) {
       if (mask(r, c) == 0) continue;
       ++s.pixel_count;
       col_sum += static_cast<double>(c);
+      row_sum += static_cast<double>(r);
       if (with_depth) {
         const double d = depth(r, c);
         if (d < s.min_depth_m) s.min_depth_m = d;  // NaN compares false: ignored
       }
     }
   }
-  if (s.pixel_count > 0) s.mean_col_px = col_sum / static_cast<double>(s.pixel_count);
+  if (s.pixel_count > 0) {
+    s.mean_col_px = col_sum / static_cast<double>(s.pixel_count);
+    s.mean_row_px = row_sum / static_cast<double>(s.pixel_count);
+  }
   return s;
 }
 
