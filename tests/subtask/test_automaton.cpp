@@ -575,6 +575,9 @@ TEST_CASE("automaton: misuse and bad configuration raise specific errors", "[sub
   c.centre_min_col_px = 240;
   CHECK_THROWS_WITH(film::subtask_automaton(c), Contains("config.centre_min_col_px 240"));
   c = {};
+  c.low_target_min_row_px = -1.0;
+  CHECK_THROWS_WITH(film::subtask_automaton(c), Contains("config.low_target_min_row_px -1 must be finite and >= 0"));
+  c = {};
   c.move_until_visible_period = 7;
   CHECK_THROWS_WITH(film::subtask_automaton(c), Contains("move_until_visible_period 7"));
 }

@@ -33,6 +33,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -271,6 +272,8 @@ class subtask_automaton {
                     " must be > 0");
     detail::require(cfg_.move_until_visible_period >= 2 && cfg_.move_until_visible_period % 2 == 0, fn,
                     "config.move_until_visible_period ", cfg_.move_until_visible_period, " must be even and >= 2");
+    detail::require(std::isfinite(cfg_.low_target_min_row_px) && cfg_.low_target_min_row_px >= 0.0, fn,
+                    "config.low_target_min_row_px ", cfg_.low_target_min_row_px, " must be finite and >= 0");
     s_.status = episode_status::idle;  // nothing to do before reset()
   }
 
