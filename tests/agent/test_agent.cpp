@@ -100,6 +100,30 @@ TEST_CASE("agent: an instruction that cannot be expanded ends the episode at onc
   CHECK(a.act().kind == film::action_kind::stop);
 }
 
+TEST_CASE("agent: a bad configuration is refused by the constructor, naming the field and the value", "[agent]") {
+  const auto make = [](auto edit) {
+    auto cfg = film::presets::film_sim();
+    edit(cfg);
+    return gt_agent(film::ground_truth_perception{}, film::ground_truth_perception{},
+                    film::testing::instruction_parser_archetype{}, film::uniform_search<8>{}, cfg);
+  };
+  using Catch::Matchers::Contains;
+  CHECK_THROWS_WITH(make([](film::agent_config& c) { c.search_resample_decisions = 0; }),
+                    Contains("search_resample_decisions"));
+  CHECK_THROWS_WITH(make([](film::agent_config& c) { c.same_place_min_overlap = 1.5; }),
+                    Contains("same_place_min_overlap 1.5") && Contains("[0, 1]"));
+  CHECK_THROWS_WITH(make([](film::agent_config& c) { c.same_place_min_overlap = std::nan(""); }),
+                    Contains("same_place_min_overlap"));
+  CHECK_THROWS_WITH(make([](film::agent_config& c) { c.same_place_height_tolerance_m = -0.1; }),
+                    Contains("same_place_height_tolerance_m -0.1") && Contains(">= 0"));
+  CHECK_THROWS_WITH(make([](film::agent_config& c) { c.same_place_height_tolerance_m = INFINITY; }),
+                    Contains("same_place_height_tolerance_m"));
+  CHECK_NOTHROW(make([](film::agent_config& c) {
+    c.same_place_min_overlap = 0.0;
+    c.same_place_height_tolerance_m = 0.0;
+  }));
+}
+
 TEST_CASE("colour_segmenter: labels simulator frames from RGB alone, mostly as the ground truth", "[agent][perception]") {
   const auto ep = film::sim::generate_episode(21);
   film::sim::simulator env(ep.start);

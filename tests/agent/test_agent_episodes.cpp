@@ -160,6 +160,37 @@ std::vector<std::filesystem::path> valid_seen_trajectories(const std::filesystem
   return split_trajectories(alfred, "valid_seen", trials);
 }
 
+// One episode of film_eval's ALFRED suite: its trial, the annotation it follows and its index in
+// the split (film_eval seeds it with derive_seed(1, index), its default --seed 1).
+struct eval_episode {
+  std::string name;
+  std::size_t annotation, episode;
+};
+// What a rule changed on some eval_episode runs: the summed counts with it and without it, and the
+// episodes that counted.
+struct eval_on_off {
+  std::size_t with = 0, without = 0;
+  std::string tasks;
+};
+// Runs each episode of `split` as film_eval did, with a rule on and off: `run(traj, seed, world,
+// on)` runs one episode and returns what it counts.
+template <class Run>
+eval_on_off eval_episodes_on_and_off(const std::filesystem::path& alfred, std::string_view split,
+                                     const std::vector<eval_episode>& episodes, Run&& run) {
+  eval_on_off out;
+  for (const eval_episode& e : episodes) {
+    const auto traj = split_trajectories(alfred, split, {e.name}).front();
+    world_options world;
+    world.import.annotation = e.annotation;
+    for (const bool on : {true, false}) {
+      const std::size_t n = run(traj, film::derive_seed(1, e.episode), world, on);
+      (on ? out.with : out.without) += n;
+      if (n > 0) out.tasks += " " + std::to_string(e.episode) + (on ? " (with)" : " (without)");
+    }
+  }
+  return out;
+}
+
 // One side of an on/off comparison of a film+ rule: the summed per-episode counts and the tasks
 // of the episodes that counted.
 struct rule_run {
@@ -259,6 +290,30 @@ TEST_CASE("agent episodes: pick_two never picks up again the object it placed (e
   CHECK(without.count > 0);  // the case exists: the placed object is in view right after the put
 }
 
+TEST_CASE("agent episodes: pick_two does not pick up again an object it placed out of view "
+          "(placed_unseen_on_first_receptacle)",
+          "[agent][e2e][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  // train episodes of film_eval (--seed 1, twentieth session) whose first object landed beyond the
+  // frame on a desk and a coffee table: nothing appeared where exclude_placed_from_view looks, and
+  // the second pickup took the placed object again.
+  const std::vector<eval_episode> episodes{
+      {"pick_two_obj_and_place-Mug-None-Desk-313/trial_T20190908_220402_027299", 0, 2209},
+      {"pick_two_obj_and_place-CreditCard-None-CoffeeTable-217/trial_T20190909_053611_198561", 1, 2082}};
+  const eval_on_off r = eval_episodes_on_and_off(*alfred, "train", episodes, [&](const auto& traj, std::uint64_t seed,
+                                                                                 const world_options& world, bool on) {
+    pick_put_log log;
+    (void)run_film_plus(
+        traj, *alfred, seed, [&](film::agent_config& c) { c.placed_unseen_on_first_receptacle = on; },
+        [&](film::sim::simulator& sim) { return logging_env{sim, log}; }, world);
+    return std::size_t{log.picked.size() >= 2 && !log.placed.empty() && log.picked[1] == log.placed[0] ? 1u : 0u};
+  });
+  INFO("re-picked the placed object:" << r.tasks);
+  CHECK(r.with == 0);
+  CHECK(r.without == episodes.size());
+}
+
 TEST_CASE("agent episodes: under degraded perception, pick_two finds where it placed an object it did not segment "
           "(put_cells_from_frame_change)",
           "[agent][e2e][data]") {
@@ -299,6 +354,35 @@ TEST_CASE("agent episodes: pick_two puts the second object into the receptacle o
   INFO("two receptacles with the rule: " << with.count << with.tasks << "; without: " << without.count << without.tasks);
   CHECK(with.count == 0);
   CHECK(without.count > 0);  // the case exists: several drawers or cabinets of the class
+}
+
+TEST_CASE("agent episodes: under degraded perception, pick_two's second object goes into the first's receptacle, "
+          "also among stacked shelves (place_second_with_first)",
+          "[agent][e2e][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  // valid_seen episodes where film_eval --perception degraded (--seed 1, twentieth session) put the
+  // second object into another instance of the class: the first receptacle was out of view and the
+  // rule gave way to FILM's largest instance (726 a shelf, 752-753 a counter top, 805 a drawer), or
+  // the shelf below it shared its map cells (724).
+  const std::vector<eval_episode> episodes{
+      {"pick_two_obj_and_place-Glassbottle-None-Shelf-1/trial_T20190907_122204_941737", 4, 724},
+      {"pick_two_obj_and_place-KeyChain-None-Shelf-207/trial_T20190909_131701_482365", 1, 726},
+      {"pick_two_obj_and_place-Pan-None-CounterTop-14/trial_T20190907_012519_974044", 0, 752},
+      {"pick_two_obj_and_place-Pan-None-CounterTop-14/trial_T20190907_012519_974044", 1, 753},
+      {"pick_two_obj_and_place-ToiletPaper-None-Drawer-423/trial_T20190907_111251_461099", 0, 805}};
+  const eval_on_off r = eval_episodes_on_and_off(*alfred, "valid_seen", episodes, [&](const auto& traj, std::uint64_t seed,
+                                                                                      const world_options& world, bool on) {
+    pick_put_log log;
+    (void)run_film_plus_with<film::degraded_perception>(
+        degraded_perception_seeded, traj, *alfred, seed, [&](film::agent_config& c) { c.place_second_with_first = on; },
+        [&](film::sim::simulator& sim) { return logging_env{sim, log}; }, world);
+    const auto& rec = log.receptacles;
+    return std::size_t{rec.size() >= 2 && rec[0] != rec[1] ? 1u : 0u};
+  });
+  INFO("second object into another receptacle:" << r.tasks);
+  CHECK(r.with == 0);
+  CHECK(r.without > 0);  // FILM's rule: the largest instance of the class in view
 }
 
 namespace {
@@ -368,35 +452,23 @@ TEST_CASE("agent episodes: under degraded perception, the object picked up after
   // 601 and 660, twentieth session) took another slice after the state change: the segmenter had
   // missed slices on the counter on the frame before the put, so they counted as where the put
   // object appeared, or none lay where it appeared and FILM's rule took the largest slice in view.
-  struct trial {
-    std::string name;
-    std::size_t annotation, episode;
-  };
-  const std::vector<trial> trials{
+  const std::vector<eval_episode> episodes{
       {"pick_clean_then_place_in_recep-LettuceSliced-None-Fridge-19/trial_T20190909_010452_388275", 1, 422},
       {"pick_clean_then_place_in_recep-LettuceSliced-None-Fridge-19/trial_T20190909_010452_388275", 2, 423},
       {"pick_heat_then_place_in_recep-AppleSliced-None-Fridge-18/trial_T20190911_045200_839773", 0, 601},
       {"pick_heat_then_place_in_recep-PotatoSliced-None-GarbageCan-15/trial_T20190908_042418_987263", 2, 660}};
-  std::size_t with = 0, without = 0;
-  std::string tasks;
-  for (const trial& t : trials) {
-    const auto traj = valid_seen_trajectories(*alfred, std::vector<std::string>{t.name}).front();
-    world_options world;
-    world.import.annotation = t.annotation;
-    for (const bool on : {true, false}) {
-      std::size_t wrong = 0;
-      (void)run_film_plus_with<film::degraded_perception>(
-          degraded_perception_seeded, traj, *alfred, film::derive_seed(1, t.episode),
-          [&](film::agent_config& c) { c.repick_from_state_receptacle = on; },
-          [&](film::sim::simulator& sim) { return repick_env{sim, wrong, {"SinkBasin", "Microwave", "Fridge"}, false}; },
-          world);
-      (on ? with : without) += wrong;
-      if (wrong > 0) tasks += " " + std::to_string(t.episode) + (on ? " (with)" : " (without)");
-    }
-  }
-  INFO("another instance picked up after the state change:" << tasks);
-  CHECK(with == 0);
-  CHECK(without > 0);  // FILM's rule takes the largest instance in view
+  const eval_on_off r = eval_episodes_on_and_off(*alfred, "valid_seen", episodes, [&](const auto& traj, std::uint64_t seed,
+                                                                                      const world_options& world, bool on) {
+    std::size_t wrong = 0;
+    (void)run_film_plus_with<film::degraded_perception>(
+        degraded_perception_seeded, traj, *alfred, seed, [&](film::agent_config& c) { c.repick_from_state_receptacle = on; },
+        [&](film::sim::simulator& sim) { return repick_env{sim, wrong, {"SinkBasin", "Microwave", "Fridge"}, false}; },
+        world);
+    return wrong;
+  });
+  INFO("another instance picked up after the state change:" << r.tasks);
+  CHECK(r.with == 0);
+  CHECK(r.without > 0);  // FILM's rule takes the largest instance in view
 }
 
 TEST_CASE("agent episodes: a target FILM's mapping never registers is approached from its sightings (target_sighting)",

@@ -110,6 +110,50 @@ struct reparse_record {
   parsed_instruction to;          ///< the reading the episode goes on with
 };
 
+namespace detail {
+/// Where the agent saw something (agent_config::place_second_with_first, exclude_placed_from_view):
+/// map cells and, per cell, the range of heights its points had there. Internal.
+struct seen_place {
+  std::vector<std::uint8_t> cells;   ///< one map plane, 1 where something was seen
+  std::vector<float> low_m, high_m;  ///< per set cell: lowest and highest point there, metres above the floor
+  bool any = false;                  ///< some cell is set
+
+  /// Clears the place to `plane` empty cells.
+  void reset(std::size_t plane) {
+    cells.assign(plane, 0);
+    low_m.assign(plane, 0.0f);
+    high_m.assign(plane, 0.0f);
+    any = false;
+  }
+  /// Adds a point at height `z_m` (metres) in cell `j`.
+  void add(std::size_t j, float z_m) noexcept {
+    if (!cells[j]) low_m[j] = high_m[j] = z_m;
+    low_m[j] = std::min(low_m[j], z_m);
+    high_m[j] = std::max(high_m[j], z_m);
+    cells[j] = 1;
+    any = true;
+  }
+  /// Sets cell `j` for points at any height.
+  void add_at_any_height(std::size_t j) noexcept {
+    low_m[j] = -std::numeric_limits<float>::infinity();
+    high_m[j] = std::numeric_limits<float>::infinity();
+    cells[j] = 1;
+    any = true;
+  }
+  /// Whether a point at height `z_m` in cell `c` lies within one cell (8-neighbourhood) of a set
+  /// cell and within `tolerance_m` of the heights seen there. `cols` is the plane's row length.
+  [[nodiscard]] bool near(cell c, float z_m, float tolerance_m, std::int64_t cols) const noexcept {
+    const std::int64_t rows = static_cast<std::int64_t>(cells.size()) / cols;
+    for (std::int64_t r = std::max<std::int64_t>(c.row - 1, 0); r <= std::min<std::int64_t>(c.row + 1, rows - 1); ++r)
+      for (std::int64_t cc = std::max<std::int64_t>(c.col - 1, 0); cc <= std::min<std::int64_t>(c.col + 1, cols - 1); ++cc) {
+        const auto j = static_cast<std::size_t>(r * cols + cc);
+        if (cells[j] && z_m >= low_m[j] - tolerance_m && z_m <= high_m[j] + tolerance_m) return true;
+      }
+    return false;
+  }
+};
+}  // namespace detail
+
 /// FILM's agent over a depth estimator D, a segmenter S, an instruction parser P and a search policy Q.
 ///
 /// @tparam D a film::DepthEstimator, @tparam S a film::Segmenter, @tparam P a film::InstructionParser,
@@ -137,6 +181,12 @@ class agent {
     detail::require(cfg_.grid.rows() == cfg_.grid.cols(), "film::agent::agent(): the map must be square for the "
                     "coarse search grid, got ", cfg_.grid.rows(), " x ", cfg_.grid.cols());
     detail::require(cfg_.search_resample_decisions > 0, "film::agent::agent(): search_resample_decisions must be > 0");
+    detail::require(cfg_.same_place_min_overlap >= 0.0 && cfg_.same_place_min_overlap <= 1.0,
+                    "film::agent::agent(): same_place_min_overlap ", cfg_.same_place_min_overlap,
+                    " must be in [0, 1]");
+    detail::require(std::isfinite(cfg_.same_place_height_tolerance_m) && cfg_.same_place_height_tolerance_m >= 0.0,
+                    "film::agent::agent(): same_place_height_tolerance_m ", cfg_.same_place_height_tolerance_m,
+                    " must be finite and >= 0");
   }
 
   /// Starts an episode on its first frame.
@@ -182,15 +232,15 @@ class agent {
       if (alias_[i] != static_cast<class_id>(i) && alias_[i] >= 0)
         label_lut_[i] = label_lut_[static_cast<std::size_t>(alias_[i])];
     deleted_.assign(map_.plane_size(), 0);
-    placed_.assign(map_.plane_size(), 0);
-    put_cells_.assign(map_.plane_size(), 0);
+    placed_.reset(map_.plane_size());
+    put_place_.reset(map_.plane_size());
     sighted_.assign(map_.plane_size(), 0);
     sighted_class_ = no_class;
     deleted_at_.reset();
     any_deleted_ = false;
     readmissions_ = 0;
     puts_done_ = 0;
-    first_cells_.assign(map_.plane_size(), 0);
+    first_place_.reset(map_.plane_size());
     first_zone_.assign(map_.plane_size(), 0);
     first_class_ = no_class;
     restrict_first_ = false;
@@ -301,7 +351,7 @@ class agent {
                  (cfg_.exclude_placed_from_view && mark_placed);
       if (mark_put) {
         // No cells until mark_put_object() below (perceive() reads them): the last put's are stale.
-        put_cells_.assign(map_.plane_size(), 0);
+        put_place_.reset(map_.plane_size());
         prev_labels_ = labels_;  // the frame the put was chosen on
         if (cfg_.put_cells_from_frame_change) put_before_rgb_ = prev_rgb_;
       }
@@ -345,10 +395,10 @@ class agent {
       if (cfg_.walk_around_hidden_put) record_hidden_put(last_action_.mask);
     }
     if (mark_placed) {
-      if (cfg_.exclude_placed_from_view) placed_ = put_cells_;  // exactly where it appeared
+      if (cfg_.exclude_placed_from_view) placed_ = put_place_;  // exactly where it appeared
       else mark_placed_object();
     }
-    if (mark_put || mark_placed) mask_class_.reset();  // target_mask() reads put_cells_ and placed_
+    if (mark_put || mark_placed) mask_class_.reset();  // target_mask() reads put_place_ and placed_
   }
 
   // ---- what the agent exposes ----
@@ -514,7 +564,7 @@ class agent {
   // -- facts and masks ---------------------------------------------------------------------
   /// target_mask(cls) of the current frame, computed once per frame and class (the sighting, the
   /// decision's facts and the interaction's mask read the same one). perceive() and every change of
-  /// what target_mask() excludes (placed_, put_cells_) make it stale.
+  /// what target_mask() excludes (placed_, put_place_) make it stale.
   [[nodiscard]] const std::vector<std::uint8_t>& frame_target_mask(class_id cls) {
     if (!mask_class_ || *mask_class_ != cls) {
       target_mask(cls, mask_buf_);
@@ -545,7 +595,7 @@ class agent {
       for (std::size_t k = 0; k < counts_.size(); ++k)
         if (!on_cells_[k]) counts_[k] = 0;
     }
-    if (restricts_to_first(cls)) keep_instances_on(want, first_cells_);
+    if (restricts_to_first(cls)) keep_first_receptacle(want);
     if (put_view_ && !holding_ && cls == put_receptacle_) keep_most_overlapping(want, put_target_mask_);
     const auto best = static_cast<std::int32_t>(std::max_element(counts_.begin(), counts_.end()) - counts_.begin());
     if (counts_[static_cast<std::size_t>(best)] == 0) return;
@@ -557,6 +607,12 @@ class agent {
   /// the tracked horizon and the odometry pose (the cell may be off the grid).
   template <class Keep, class F>
   void for_each_pixel_cell(Keep&& keep, F&& f) const {
+    for_each_pixel_point(std::forward<Keep>(keep), [&](std::size_t i, cell c, double) { f(i, c); });
+  }
+  /// for_each_pixel_cell() with the point's height above the floor: `f(pixel index, map cell,
+  /// height in metres)`.
+  template <class Keep, class F>
+  void for_each_pixel_point(Keep&& keep, F&& f) const {
     const std::size_t n = labels_.size(), w = frame_w_;
     const camera_tilt tilt(automaton_.state().horizon_deg, cfg_.projection.camera_height_m);
     const double t = deg_to_rad(pose_.theta_deg), ct = std::cos(t), st = std::sin(t);
@@ -566,7 +622,7 @@ class agent {
       if (!(d >= 0.0)) continue;  // NaN: no point
       // Level agent frame (x right, y ahead), then the odometry pose.
       const camera_point p = tilt.apply(camera_.back_project(static_cast<double>(i / w), static_cast<double>(i % w), d));
-      f(i, cfg_.grid.to_cell(pose_.x_m + p.y_m * ct + p.x_m * st, pose_.y_m + p.y_m * st - p.x_m * ct));
+      f(i, cfg_.grid.to_cell(pose_.x_m + p.y_m * ct + p.x_m * st, pose_.y_m + p.y_m * st - p.x_m * ct), p.z_m);
     }
   }
   /// True when `c` or one of its 8 neighbours is set in `cells` (a map plane).
@@ -605,12 +661,72 @@ class agent {
     for (std::size_t k = 0; k < counts_.size(); ++k)
       if (k != best) counts_[k] = 0;
   }
+  /// Per instance of label `want` in the frame: how many of its pixels (with depth) lie where
+  /// `place` was seen (seen_place::near() with `same_place_height_tolerance_m`). Fills seen_ and
+  /// hits_ (indexed like counts_).
+  void place_hits(class_id want, const detail::seen_place& place) {
+    hits_.assign(counts_.size(), 0);
+    seen_.assign(counts_.size(), 0);
+    const auto tol = static_cast<float>(cfg_.same_place_height_tolerance_m);
+    const auto cols = static_cast<std::int64_t>(map_.cols());
+    for_each_pixel_point([&](std::size_t i) { return labels_[i] == want && instances_[i] >= 0; },
+                         [&](std::size_t i, cell c, double z) {
+                           const auto k = static_cast<std::size_t>(instances_[i]);
+                           ++seen_[k];
+                           hits_[k] += place.near(c, static_cast<float>(z), tol, cols) ? 1 : 0;
+                         });
+  }
+  /// Whether instance k (after place_hits()) has at least `same_place_min_overlap` of its pixels
+  /// where the place was seen.
+  [[nodiscard]] bool at_place(std::size_t k) const noexcept {
+    return hits_[k] > 0 && static_cast<double>(hits_[k]) >= cfg_.same_place_min_overlap * static_cast<double>(seen_[k]);
+  }
   /// agent_config::exclude_placed_from_view: drops (counts_[k] = 0) the instances of `want` that lie
-  /// on the placed object's cells.
+  /// where the placed object appeared (at_place()). When it appeared nowhere in view (the put left
+  /// it out of the frame), with agent_config::placed_unseen_on_first_receptacle, those lying on the
+  /// first receptacle: most of their pixels within one cell of first_receptacle_region() (with
+  /// place_second_with_first, which records where that receptacle was seen).
   void drop_placed_instances(class_id want) {
-    instances_on(want, placed_);
+    if (placed_.any) {
+      place_hits(want, placed_);
+      for (std::size_t k = 0; k < counts_.size(); ++k)
+        if (at_place(k)) counts_[k] = 0;
+      return;
+    }
+    if (!cfg_.placed_unseen_on_first_receptacle || !first_place_.any || !first_receptacle_region()) return;
+    instances_on(want, first_region_);
     for (std::size_t k = 0; k < counts_.size(); ++k)
       if (on_cells_[k]) counts_[k] = 0;
+  }
+  /// The cells of the first receptacle's class on the map (its channel) 8-connected to where that
+  /// receptacle was seen (first_zone_: first_place_'s cells and their neighbours): the whole table
+  /// or counter top, of which the put's frame may have shown a corner. Into first_region_; false when the class has no channel.
+  bool first_receptacle_region() {
+    const auto ch = channel_for(first_class_);
+    if (!ch) return false;
+    const float* m = map_.channel_data(*ch);
+    const std::size_t n = map_.plane_size(), cols = map_.cols();
+    first_region_.assign(n, 0);
+    fill_stack_.clear();
+    for (std::size_t i = 0; i < n; ++i)
+      if (first_zone_[i] && m[i] > 0.0f) {
+        first_region_[i] = 1;
+        fill_stack_.push_back(i);
+      }
+    while (!fill_stack_.empty()) {
+      const std::size_t i = fill_stack_.back();
+      fill_stack_.pop_back();
+      const std::size_t r = i / cols, c = i % cols;
+      for (std::size_t rr = r > 0 ? r - 1 : r; rr <= std::min(r + 1, n / cols - 1); ++rr)
+        for (std::size_t cc = c > 0 ? c - 1 : c; cc <= std::min(c + 1, cols - 1); ++cc) {
+          const std::size_t j = rr * cols + cc;
+          if (!first_region_[j] && m[j] > 0.0f) {
+            first_region_[j] = 1;
+            fill_stack_.push_back(j);
+          }
+        }
+    }
+    return true;
   }
   /// agent_config::repick_from_state_receptacle: whether a pickup of `cls` now takes the object
   /// whose state the last put changed (a heat, cool or clean task; pick_two_obj_and_place's second
@@ -621,39 +737,42 @@ class agent {
            (t == task_type::pick_heat_then_place_in_recep || t == task_type::pick_cool_then_place_in_recep ||
             t == task_type::pick_clean_then_place_in_recep);
   }
-  /// agent_config::repick_from_state_receptacle: only the instances of `want` that lie where the put
-  /// object appeared (put_cells_). When it appeared somewhere but no instance in view lies there,
-  /// none: another instance of the class has not changed state, so picking it up can only fail the
-  /// goal (with learned perception the object is often missed on one frame and found on the next).
-  /// With no such cells (the put left it out of view: walk_around_hidden_put), FILM's rule.
+  /// agent_config::repick_from_state_receptacle: only the instances of `want` whose pixels mostly
+  /// lie within one cell of where the put object appeared (put_place_'s cells). When it appeared
+  /// somewhere but no instance in view lies there, none: another instance of the class has not
+  /// changed state, so picking it up can only fail the goal (with learned perception the object is
+  /// often missed on one frame and found on the next). With no such cells (the put left it out of
+  /// view: walk_around_hidden_put), FILM's rule.
   void keep_instances_in_receptacle(class_id want) {
-    if (std::find(put_cells_.begin(), put_cells_.end(), std::uint8_t{1}) == put_cells_.end()) return;
-    instances_on(want, put_cells_);
+    if (!put_place_.any) return;
+    instances_on(want, put_place_.cells);
     for (std::size_t k = 0; k < counts_.size(); ++k)
       if (!on_cells_[k]) counts_[k] = 0;
   }
-  /// When an instance of `want` lies on `cells` (instances_on()), drops every other instance.
-  void keep_instances_on(class_id want, const std::vector<std::uint8_t>& cells) {
-    instances_on(want, cells);
-    if (std::find(on_cells_.begin(), on_cells_.end(), std::uint8_t{1}) == on_cells_.end()) return;  // none: FILM's rule
+  /// agent_config::place_second_with_first, while restricts_to_first(): keeps (in counts_) only the
+  /// instance of `want` with the most pixels where the first receptacle was seen, if it is there
+  /// (at_place()); none otherwise (the first receptacle is not in view: putting into another
+  /// instance fails ALFRED's goal). Heights tell apart stacked shelves and drawers, which share
+  /// their map cells.
+  void keep_first_receptacle(class_id want) {
+    place_hits(want, first_place_);
+    const auto best = static_cast<std::size_t>(std::max_element(hits_.begin(), hits_.end()) - hits_.begin());
+    const bool found = at_place(best);
     for (std::size_t k = 0; k < counts_.size(); ++k)
-      if (!on_cells_[k]) counts_[k] = 0;
+      if (k != best || !found) counts_[k] = 0;
   }
-  /// agent_config::place_second_with_first: the map cells of the pixels of `mask` (the first
-  /// receptacle's interaction mask, on the current frame) and, dilated by one cell, its zone.
+  /// agent_config::place_second_with_first: where the pixels of `mask` (the first receptacle's
+  /// interaction mask, on the current frame) were seen, and, dilated by one cell, its cells' zone.
   void record_first_receptacle(class_id cls, const std::vector<std::uint8_t>& mask) {
     if (cls < 0 || mask.size() != labels_.size()) return;
-    std::fill(first_cells_.begin(), first_cells_.end(), std::uint8_t{0});
-    bool any = false;
-    for_each_pixel_cell([&](std::size_t i) { return mask[i] != 0; },
-                        [&](std::size_t, cell c) {
-                          if (!map_.geometry().contains(c)) return;
-                          first_cells_[map_.geometry().index(c)] = 1;
-                          any = true;
-                        });
-    first_class_ = any ? cls : no_class;
+    first_place_.reset(map_.plane_size());
+    for_each_pixel_point([&](std::size_t i) { return mask[i] != 0; },
+                         [&](std::size_t, cell c, double height_m) {
+                           if (map_.geometry().contains(c)) first_place_.add(map_.geometry().index(c), static_cast<float>(height_m));
+                         });
+    first_class_ = first_place_.any ? cls : no_class;
     const std::size_t rows = map_.rows(), cols = map_.cols();
-    dilate_square(make_view(static_cast<const std::uint8_t*>(first_cells_.data()), rows, cols),
+    dilate_square(make_view(static_cast<const std::uint8_t*>(first_place_.cells.data()), rows, cols),
                   make_view(first_zone_.data(), rows, cols), 3, morph_ws_);  // the cells and their 8 neighbours
   }
   /// Whether the goal region and target of class `cls` are restricted to the first receptacle now.
@@ -679,19 +798,17 @@ class agent {
   [[nodiscard]] static bool changes_state(class_id c) noexcept {
     return c == sink_basin_id || c == microwave_id || c == fridge_id;
   }
-  /// After a put into a state-changing receptacle (SinkBasin, Microwave, Fridge), once the frame
-  /// after the put is perceived: the map cells of the pixels segmented as the put object's class
-  /// that were not that class in the frame before (prev_labels_) — where the object appeared.
-  /// With agent_config::put_cells_from_frame_change, only those pixels whose colour changed too.
+  /// After a put into a state-changing receptacle (SinkBasin, Microwave, Fridge) or pick_two's
+  /// first put, once the frame after the put is perceived: where the pixels segmented as the put
+  /// object's class that were not that class in the frame before (prev_labels_) were seen — where
+  /// the object appeared (put_place_). With agent_config::put_cells_from_frame_change, only those
+  /// pixels whose colour changed too.
   void mark_put_object() {
-    put_cells_.assign(map_.plane_size(), 0);
+    put_place_.reset(map_.plane_size());
     const class_id want = static_cast<std::size_t>(put_class_) < vocabulary_size ? alias_[static_cast<std::size_t>(put_class_)] : put_class_;
     if (prev_labels_.size() != labels_.size()) return;
-    bool any = false;
-    const auto mark = [&](std::size_t, cell c) {
-      if (!map_.geometry().contains(c)) return;
-      put_cells_[map_.geometry().index(c)] = 1;
-      any = true;
+    const auto mark = [&](std::size_t, cell c, double height_m) {
+      if (map_.geometry().contains(c)) put_place_.add(map_.geometry().index(c), static_cast<float>(height_m));
     };
     // prev_rgb_ is the frame after the put here, put_before_rgb_ the one it was chosen on.
     const bool frames = cfg_.put_cells_from_frame_change && put_before_rgb_.size() == prev_rgb_.size();
@@ -701,16 +818,16 @@ class agent {
     };
     // A segmenter that missed an instance on the frame before (learned perception) makes it look
     // new; where the object appeared, the colour changed as well.
-    for_each_pixel_cell([&](std::size_t i) { return labels_[i] == want && prev_labels_[i] != want && (!frames || changed(i)); },
-                        mark);
+    for_each_pixel_point([&](std::size_t i) { return labels_[i] == want && prev_labels_[i] != want && (!frames || changed(i)); },
+                         mark);
     // agent_config::put_cells_from_frame_change: the segmenter did not label the object where it
     // appeared (missed, eroded, mostly out of view); the pixels whose colour changed are where it is.
-    if (!any && frames) for_each_pixel_cell(changed, mark);
+    if (!put_place_.any && frames) for_each_pixel_point(changed, mark);
   }
 
 
   /// agent_config::walk_around_hidden_put: after a put into a Fridge or Microwave whose object did
-  /// not appear in view (put_cells_ empty). The receptacle's centre C is the mean of its class's map
+  /// not appear in view (put_place_ empty). The receptacle's centre C is the mean of its class's map
   /// cells within 1.5 m of the put mask's cells (its pixels, projected); the object is then looked
   /// for within 0.75 m of C (`hidden_zone_`), from three places around C at the agent's distance
   /// (at least 0.6 m): 90° to one side of where the agent stood at the put, 90° to the other, then
@@ -719,9 +836,7 @@ class agent {
     static constexpr double centre_reach_cells = 30.0, zone_cells = 15.0;  // 1.5 m, 0.75 m
     hidden_put_ = false;
     const bool inside = put_receptacle_ == fridge_id || put_receptacle_ == microwave_id;
-    if (!inside || mask.size() != labels_.size() ||
-        std::find(put_cells_.begin(), put_cells_.end(), std::uint8_t{1}) != put_cells_.end())
-      return;
+    if (!inside || mask.size() != labels_.size() || put_place_.any) return;
     double fr = 0, fc = 0;
     std::size_t fn = 0;
     for_each_pixel_cell([&](std::size_t i) { return mask[i] != 0; },
@@ -922,7 +1037,7 @@ class agent {
     [[nodiscard]] bool operator()(std::size_t i) const noexcept {
       if (hidden) return self.hidden_goal_[i] != 0 && !self.deleted_[i];
       return ((channel != nullptr && channel[i] > 0.0f) || (sighting && self.sighted_[i] != 0)) && !self.deleted_[i] &&
-             !(placed_out && self.placed_[i]) && (!first_only || self.first_zone_[i]);
+             !(placed_out && self.placed_.cells[i]) && (!first_only || self.first_zone_[i]);
     }
   };
   [[nodiscard]] region_test region_of(class_id cls) const {
@@ -1011,7 +1126,7 @@ class agent {
                 radius, morph_ws_);
     const float* ob = map_.channel_data(*och);
     for (std::size_t i = 0; i < n; ++i)
-      if (ob[i] > 0.0f && dil_[i]) placed_[i] = 1;
+      if (ob[i] > 0.0f && dil_[i]) placed_.add_at_any_height(i);
   }
   [[nodiscard]] std::optional<std::size_t> channel_for(class_id cls) const {
     if (cls < 0) return std::nullopt;
@@ -1176,8 +1291,9 @@ class agent {
   std::vector<std::size_t> counts_;
   std::vector<class_id> alias_;
   std::vector<std::int32_t> label_lut_;
-  std::vector<std::uint8_t> deleted_, placed_, goal_, bin_, dil_;
-  std::vector<std::uint8_t> put_cells_;  // mark_put_object(); always one map plane
+  std::vector<std::uint8_t> deleted_, goal_, bin_, dil_;
+  detail::seen_place placed_;    // pick_two's placed object (exclude_placed_from_view)
+  detail::seen_place put_place_;  // where the last put object appeared: mark_put_object(); always one map plane
   std::vector<std::uint8_t> put_before_rgb_;  // the frame a put was chosen on (put_cells_from_frame_change)
   std::vector<std::uint8_t> sighted_;  // project_target_in_view(): cells where the target was seen
   std::optional<pose2> deleted_at_;    // where the last deletion was made (readmit_deleted_after_m)
@@ -1189,9 +1305,12 @@ class agent {
   std::vector<std::size_t> hits_, seen_;   // instances_on() scratch, per instance
   std::vector<std::uint8_t> on_cells_;
   std::size_t puts_done_ = 0;
-  // agent_config::place_second_with_first: the first receptacle's cells, their zone, its class, and
-  // whether they restrict the current decision (update_first_receptacle_restriction()).
-  std::vector<std::uint8_t> first_cells_, first_zone_;
+  // agent_config::place_second_with_first: where the first receptacle was seen, its cells' zone, its
+  // class, and whether they restrict the current decision (update_first_receptacle_restriction()).
+  detail::seen_place first_place_;
+  std::vector<std::uint8_t> first_zone_;
+  std::vector<std::uint8_t> first_region_;  // first_receptacle_region()
+  std::vector<std::size_t> fill_stack_;     // first_receptacle_region()'s flood fill
   class_id first_class_ = no_class;
   bool restrict_first_ = false;
   std::vector<std::int32_t> lab_;

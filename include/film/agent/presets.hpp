@@ -41,10 +41,18 @@ struct agent_config {
   /// the put that were not in the frame before, projected by the agent's own depth, camera and
   /// pose) instead of its cells within `exclude_placed_radius_cells` of any receptacle of the class
   /// (which also hides a second object standing on that furniture, e.g. on a dresser above the
-  /// drawer), and the interaction target in the frame is never an instance whose pixels mostly
-  /// project onto them. Without it the agent standing at the receptacle sees the object it just
+  /// drawer), and the interaction target in the frame is never an instance lying there (at least
+  /// `same_place_min_overlap` of its pixels within one cell and `same_place_height_tolerance_m` of
+  /// where the object was seen at the put). Without it the agent standing at the receptacle sees the object it just
   /// placed and picks it up again (the radius exclusion only changes the map goal).
   bool exclude_placed_from_view = false;
+  /// Not in FILM (false: nothing is excluded when the first put left the object out of view).
+  /// With `exclude_placed_from_view` and `place_second_with_first`, when the object did not appear
+  /// in the frame after pick_two's first put (the receptacle's surface beyond the frame: 28 of the
+  /// 124 pick_two annotations of valid_seen with gt perception), an instance of its class whose
+  /// pixels mostly project onto the first receptacle — its class's map region connected to where
+  /// that receptacle was seen — is the placed object and never the interaction target.
+  bool placed_unseen_on_first_receptacle = false;
   /// Not in FILM (false: only the segmenter's labels). Where the object appeared at a put (the
   /// cells `exclude_placed_from_view` and `repick_from_state_receptacle` read) comes from the pixels
   /// of its class in the frame after the put that were not in the frame before and whose colour
@@ -93,12 +101,27 @@ struct agent_config {
   /// Not in FILM (false = FILM: the nearest region of the receptacle class, §2.4, and its largest
   /// instance in view, §5.2). pick_two_obj_and_place, whose goal needs both objects in one
   /// receptacle: the receptacle the agent opened or put the first object into is remembered (the
-  /// pixels of that interaction's mask, projected by the agent's own depth, camera and pose), and
-  /// after the first put the receptacle's goal region is only its cells within one cell of them, and
-  /// the interaction target in view an instance whose pixels mostly project next to them; FILM's
-  /// rules when none is (the region deleted after a look-around, or no instance there in view).
+  /// pixels of that interaction's mask, projected by the agent's own depth, camera and pose: their
+  /// map cells and the heights seen in each), and after the first put the receptacle's goal region
+  /// is only its cells within one cell of them, and the interaction target in view the instance
+  /// with the most pixels where the first receptacle was seen (`same_place_min_overlap`,
+  /// `same_place_height_tolerance_m`); while no instance in view is, none (the goal region
+  /// leads back to it). FILM's rules once the region there is deleted after a look-around.
   /// Without it the second object often goes into another drawer or cabinet of the same class.
   bool place_second_with_first = false;
+  /// place_second_with_first and exclude_placed_from_view: an instance in view lies where the first
+  /// receptacle (or the placed object) was seen when at least this fraction of its pixels (with
+  /// depth) do, in [0, 1]. Small: the first view may have shown a corner of a large table or
+  /// counter that another viewpoint shows whole (valid_seen 756: 16 % of the coffee table's
+  /// pixels), or the edge of a newspaper put down; another instance beside it only touches those
+  /// places along a seam.
+  double same_place_min_overlap = 0.1;
+  /// place_second_with_first and exclude_placed_from_view: a pixel lies where something was seen
+  /// when its map cell is within one cell of one of the cells where it was seen and its height
+  /// (metres above the floor) within this many metres of the heights seen in that cell. Stacked
+  /// shelves and drawers 0.2 m or more apart are then told apart under depth noise of a few
+  /// centimetres.
+  double same_place_height_tolerance_m = 0.1;
   /// Not in FILM (false = FILM: the largest instance of the class in view, §5.2). When the agent picks
   /// up an instance of the class it has just put the held object into, without a move, turn or look
   /// since that put (pick_and_place_with_movable_recep: the plate, mug or box right after the object
@@ -247,8 +270,8 @@ inline constexpr double film_plus_learned_depth_visibility_m = 1.4;
 /// `stg_window_fallback` and `turn_on_blocked_diagonal` (docs/planning.md), the automaton's
 /// `waive_centring_after_failed_side_steps` = 2, `approach_seen_target_moves` = 4 and `low_target_looks` = 2
 /// (docs/subtask.md),
-/// `visibility_capsule_distance`, `exclude_placed_from_view` with `put_cells_from_frame_change`,
-/// `repick_from_state_receptacle`, `walk_around_hidden_put`, `readmit_deleted_after_m` = 1,
+/// `visibility_capsule_distance`, `exclude_placed_from_view` with `put_cells_from_frame_change` and
+/// `placed_unseen_on_first_receptacle`, `repick_from_state_receptacle`, `walk_around_hidden_put`, `readmit_deleted_after_m` = 1,
 /// `readmit_deleted_when_visible`, `place_second_with_first`, `pick_up_receptacle_put_into`, `target_sighting`,
 /// `search_inside_receptacles` = {Fridge, Microwave}
 /// with `search_inside_after_failed_pickups` = 2 and `failed_pickup_receptacles` = {Cabinet, Drawer},
@@ -271,6 +294,7 @@ inline void enable_film_plus(agent_config& c, depth_source depth = depth_source:
   c.visibility_capsule_distance = true;
   c.exclude_placed_from_view = true;
   c.put_cells_from_frame_change = true;
+  c.placed_unseen_on_first_receptacle = true;
   c.repick_from_state_receptacle = true;
   c.walk_around_hidden_put = true;
   c.readmit_deleted_after_m = 1.0;
