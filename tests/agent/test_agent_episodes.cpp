@@ -471,6 +471,53 @@ TEST_CASE("agent episodes: under degraded perception, the object picked up after
   CHECK(r.without > 0);  // FILM's rule takes the largest instance in view
 }
 
+namespace {
+// Counts (into `missed`) the Faucets turned on while an object put into a SinkBasin lay there
+// that did not wash it (ALFRED's cleaned set: the faucet washes the basin nearest to it).
+struct faucet_env {
+  film::sim::simulator& sim;
+  std::size_t& missed;
+  std::int32_t in_basin = -1;  // the object last put into a SinkBasin
+  film::observation reset() { return sim.reset(); }
+  film::step_result step(const film::action& a) {
+    const std::int32_t held = sim.state().agent.held;
+    film::step_result r = sim.step(a);
+    const auto& st = sim.state();
+    if (r.success && a.kind == film::action_kind::put_object && held >= 0) {
+      const std::int32_t p = st.objects[static_cast<std::size_t>(held)].parent;
+      in_basin = p >= 0 && st.objects[static_cast<std::size_t>(p)].cls == film::alfred_class("SinkBasin") ? held : -1;
+    }
+    if (r.success && a.kind == film::action_kind::pickup_object) in_basin = -1;
+    if (r.success && a.kind == film::action_kind::toggle_object_on && in_basin >= 0 &&
+        std::find(st.cleaned.begin(), st.cleaned.end(), in_basin) == st.cleaned.end())
+      ++missed;
+    return r;
+  }
+};
+}  // namespace
+
+TEST_CASE("agent episodes: the faucet turned on is the one of the basin the object was put into "
+          "(faucet_nearest_put_basin)",
+          "[agent][e2e][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  // valid_seen 433 under degraded perception (film_eval --seed 1, twenty-first session): two sinks
+  // side by side; the soap bar went into one basin and FILM's largest faucet in view was the other's.
+  const std::vector<eval_episode> episodes{
+      {"pick_clean_then_place_in_recep-SoapBar-None-BathtubBasin-413/trial_T20190908_191121_189259", 0, 433}};
+  const eval_on_off r = eval_episodes_on_and_off(*alfred, "valid_seen", episodes, [&](const auto& traj, std::uint64_t seed,
+                                                                                      const world_options& world, bool on) {
+    std::size_t missed = 0;
+    (void)run_film_plus_with<film::degraded_perception>(
+        degraded_perception_seeded, traj, *alfred, seed, [&](film::agent_config& c) { c.faucet_nearest_put_basin = on; },
+        [&](film::sim::simulator& sim) { return faucet_env{sim, missed}; }, world);
+    return missed;
+  });
+  INFO("faucets turned on that did not wash the object:" << r.tasks);
+  CHECK(r.with == 0);
+  CHECK(r.without > 0);  // FILM's rule: the largest faucet in view
+}
+
 TEST_CASE("agent episodes: a target FILM's mapping never registers is approached from its sightings (target_sighting)",
           "[agent][e2e][data]") {
   const auto alfred = film::testing::alfred_data_dir();

@@ -216,6 +216,7 @@ class agent {
     put_mask_.clear();
     put_target_mask_.clear();
     put_view_ = false;
+    put_basin_centre_.reset();
     // Per-episode category set (FILM_SPEC §1.9) and class aliases (DeskLamp → FloorLamp, …).
     std::vector<class_id> cats = valid_instruction_ ? instruction_categories(instruction_) : std::vector<class_id>{};
     std::vector<class_id> map_cats = film_episode_categories(cats);
@@ -357,6 +358,9 @@ class agent {
       }
       put_view_ = cfg_.pick_up_receptacle_put_into;
       if (put_view_) put_target_mask_ = last_action_.mask;  // the receptacle's pixels on the put's frame
+      put_basin_centre_.reset();
+      if (cfg_.faucet_nearest_put_basin && put_receptacle_ == sink_basin_id)
+        put_basin_centre_ = mean_cell_of(last_action_.mask);  // labels_ and depth are still the put's frame's
       put_mask_.assign(r.obs.height_px * r.obs.width_px, 0);
       (void)put_mask_from_frames(prev_rgb_view(), r.obs.rgb_image(),
                                  make_view(put_mask_.data(), r.obs.height_px, r.obs.width_px), frame_ws_);
@@ -597,6 +601,7 @@ class agent {
     }
     if (restricts_to_first(cls)) keep_first_receptacle(want);
     if (put_view_ && !holding_ && cls == put_receptacle_) keep_most_overlapping(want, put_target_mask_);
+    if (cls == faucet_id && put_basin_centre_ && put_receptacle_ == sink_basin_id) keep_nearest_instance(want, *put_basin_centre_);
     const auto best = static_cast<std::int32_t>(std::max_element(counts_.begin(), counts_.end()) - counts_.begin());
     if (counts_[static_cast<std::size_t>(best)] == 0) return;
     for (std::size_t i = 0; i < n; ++i) out[i] = (labels_[i] == want && instances_[i] == best) ? 1 : 0;
@@ -680,6 +685,46 @@ class agent {
   /// where the place was seen.
   [[nodiscard]] bool at_place(std::size_t k) const noexcept {
     return hits_[k] > 0 && static_cast<double>(hits_[k]) >= cfg_.same_place_min_overlap * static_cast<double>(seen_[k]);
+  }
+  /// The mean map cell (row, column) of the pixels of `mask` on the current frame that have a depth
+  /// and project onto the grid; nullopt when none does.
+  [[nodiscard]] std::optional<std::pair<double, double>> mean_cell_of(const std::vector<std::uint8_t>& mask) const {
+    if (mask.size() != labels_.size()) return std::nullopt;
+    double sr = 0.0, sc = 0.0;
+    std::size_t n = 0;
+    for_each_pixel_cell([&](std::size_t i) { return mask[i] != 0; },
+                        [&](std::size_t, cell c) {
+                          if (!map_.geometry().contains(c)) return;
+                          sr += static_cast<double>(c.row), sc += static_cast<double>(c.col), ++n;
+                        });
+    if (n == 0) return std::nullopt;
+    return std::pair{sr / static_cast<double>(n), sc / static_cast<double>(n)};
+  }
+  /// agent_config::faucet_nearest_put_basin: keeps (in counts_) only the instance of `want` whose
+  /// pixels' mean map cell is nearest to `centre` (row, column); FILM's rule when no instance has
+  /// a pixel with depth.
+  void keep_nearest_instance(class_id want, std::pair<double, double> centre) {
+    hits_.assign(counts_.size(), 0);
+    sum_row_.assign(counts_.size(), 0.0);
+    sum_col_.assign(counts_.size(), 0.0);
+    for_each_pixel_cell([&](std::size_t i) { return labels_[i] == want && instances_[i] >= 0; },
+                        [&](std::size_t i, cell c) {
+                          const auto k = static_cast<std::size_t>(instances_[i]);
+                          ++hits_[k];
+                          sum_row_[k] += static_cast<double>(c.row);
+                          sum_col_[k] += static_cast<double>(c.col);
+                        });
+    std::optional<std::size_t> best;
+    double best_d2 = 0.0;
+    for (std::size_t k = 0; k < counts_.size(); ++k) {
+      if (counts_[k] == 0 || hits_[k] == 0) continue;
+      const double n = static_cast<double>(hits_[k]);
+      const double dr = sum_row_[k] / n - centre.first, dc = sum_col_[k] / n - centre.second;
+      if (!best || dr * dr + dc * dc < best_d2) best = k, best_d2 = dr * dr + dc * dc;
+    }
+    if (!best) return;
+    for (std::size_t k = 0; k < counts_.size(); ++k)
+      if (k != *best) counts_[k] = 0;
   }
   /// agent_config::exclude_placed_from_view: drops (counts_[k] = 0) the instances of `want` that lie
   /// where the placed object appeared (at_place()). When it appeared nowhere in view (the put left
@@ -794,6 +839,7 @@ class agent {
   static constexpr class_id sink_basin_id = *find_alfred_class("SinkBasin");
   static constexpr class_id microwave_id = *find_alfred_class("Microwave");
   static constexpr class_id fridge_id = *find_alfred_class("Fridge");
+  static constexpr class_id faucet_id = *find_alfred_class("Faucet");
   /// The receptacles whose contents change state: SinkBasin (clean), Microwave (heat), Fridge (cool).
   [[nodiscard]] static bool changes_state(class_id c) noexcept {
     return c == sink_basin_id || c == microwave_id || c == fridge_id;
@@ -1303,6 +1349,8 @@ class agent {
   std::vector<std::int32_t> prev_labels_;  // labels of the frame a put was chosen on
   class_id held_class_ = no_class, put_class_ = no_class, put_receptacle_ = no_class;  // last pickup / put
   std::vector<std::size_t> hits_, seen_;   // instances_on() scratch, per instance
+  std::vector<double> sum_row_, sum_col_;  // keep_nearest_instance() scratch, per instance
+  std::optional<std::pair<double, double>> put_basin_centre_;  // faucet_nearest_put_basin: the last put's SinkBasin (row, col)
   std::vector<std::uint8_t> on_cells_;
   std::size_t puts_done_ = 0;
   // agent_config::place_second_with_first: where the first receptacle was seen, its cells' zone, its

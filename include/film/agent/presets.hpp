@@ -129,6 +129,12 @@ struct agent_config {
   /// mask most. Without it FILM's consecutive Pickup takes the largest instance in view, which is
   /// often another plate beside the one that holds the object; the goal then lacks the object.
   bool pick_up_receptacle_put_into = false;
+  /// Not in FILM (false = FILM: the largest Faucet in view, §5.2). After a put into a SinkBasin, the
+  /// Faucet to toggle is the instance in view nearest on the map (mean cell of its pixels,
+  /// projected by the agent's depth, camera and pose) to that basin (the put's mask, projected).
+  /// Where two sinks stand side by side, FILM's rule may turn on the other sink's faucet, which
+  /// washes the other basin (valid_seen 433 under degraded perception).
+  bool faucet_nearest_put_basin = false;
   /// Not in FILM (false = FILM: a class is found only through its map channel, §2.4). The current
   /// target's largest instance in each frame is also projected (its pixels by the agent's own depth,
   /// camera and pose) into a sighting plane that counts as the target's region, so a target FILM's
@@ -272,7 +278,8 @@ inline constexpr double film_plus_learned_depth_visibility_m = 1.4;
 /// (docs/subtask.md),
 /// `visibility_capsule_distance`, `exclude_placed_from_view` with `put_cells_from_frame_change` and
 /// `placed_unseen_on_first_receptacle`, `repick_from_state_receptacle`, `walk_around_hidden_put`, `readmit_deleted_after_m` = 1,
-/// `readmit_deleted_when_visible`, `place_second_with_first`, `pick_up_receptacle_put_into`, `target_sighting`,
+/// `readmit_deleted_when_visible`, `place_second_with_first`, `pick_up_receptacle_put_into`,
+/// `faucet_nearest_put_basin`, `target_sighting`,
 /// `search_inside_receptacles` = {Fridge, Microwave}
 /// with `search_inside_after_failed_pickups` = 2 and `failed_pickup_receptacles` = {Cabinet, Drawer},
 /// `reparse_alternatives` = 10 after `reparse_after_decisions` = 400 (docs/agent.md), and the planner's
@@ -301,6 +308,7 @@ inline void enable_film_plus(agent_config& c, depth_source depth = depth_source:
   c.readmit_deleted_when_visible = true;
   c.place_second_with_first = true;
   c.pick_up_receptacle_put_into = true;
+  c.faucet_nearest_put_basin = true;
   c.target_sighting = true;
   c.search_inside_receptacles = {alfred_class("Fridge"), alfred_class("Microwave")};
   c.search_inside_after_failed_pickups = 2;
