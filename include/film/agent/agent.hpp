@@ -730,7 +730,9 @@ class agent {
   /// where the placed object appeared (at_place()). When it appeared nowhere in view (the put left
   /// it out of the frame), with agent_config::placed_unseen_on_first_receptacle, those lying on the
   /// first receptacle: most of their pixels within one cell of first_receptacle_region() (with
-  /// place_second_with_first, which records where that receptacle was seen).
+  /// place_second_with_first, which records where that receptacle was seen). Not for a drawer or
+  /// cabinet: closed again after the put, it hides the object, and what stands on the furniture
+  /// above it projects onto its cells.
   void drop_placed_instances(class_id want) {
     if (placed_.any) {
       place_hits(want, placed_);
@@ -738,7 +740,10 @@ class agent {
         if (at_place(k)) counts_[k] = 0;
       return;
     }
-    if (!cfg_.placed_unseen_on_first_receptacle || !first_place_.any || !first_receptacle_region()) return;
+    // A receptacle FILM opens to place into is closed again (§4.3): what it holds is out of view.
+    if (!cfg_.placed_unseen_on_first_receptacle || !first_place_.any || needs_open_to_place(first_class_) ||
+        !first_receptacle_region())
+      return;
     instances_on(want, first_region_);
     for (std::size_t k = 0; k < counts_.size(); ++k)
       if (on_cells_[k]) counts_[k] = 0;

@@ -51,7 +51,9 @@ struct agent_config {
   /// in the frame after pick_two's first put (the receptacle's surface beyond the frame: 28 of the
   /// 124 pick_two annotations of valid_seen with gt perception), an instance of its class whose
   /// pixels mostly project onto the first receptacle — its class's map region connected to where
-  /// that receptacle was seen — is the placed object and never the interaction target.
+  /// that receptacle was seen — is the placed object and never the interaction target. Not for the
+  /// receptacles FILM opens to place into (closed again, they hide it; a second object standing on
+  /// the dresser above a drawer projects onto the drawer's cells: train 2437–2439).
   bool placed_unseen_on_first_receptacle = false;
   /// Not in FILM (false: only the segmenter's labels). Where the object appeared at a put (the
   /// cells `exclude_placed_from_view` and `repick_from_state_receptacle` read) comes from the pixels
