@@ -594,11 +594,7 @@ class agent {
         instruction_.type == task_type::pick_two_obj_and_place)
       drop_placed_instances(want);
     if (repicks_changed_object(cls)) keep_instances_in_receptacle(want);
-    if (hidden_repick(cls)) {  // agent_config::walk_around_hidden_put: only an instance in the receptacle
-      instances_on(want, hidden_zone_);
-      for (std::size_t k = 0; k < counts_.size(); ++k)
-        if (!on_cells_[k]) counts_[k] = 0;
-    }
+    if (hidden_repick(cls)) keep_instances_on(want, hidden_zone_);  // walk_around_hidden_put: only one in the receptacle
     if (restricts_to_first(cls)) keep_first_receptacle(want);
     if (put_view_ && !holding_ && cls == put_receptacle_) keep_most_overlapping(want, put_target_mask_);
     if (cls == faucet_id && put_basin_centre_ && put_receptacle_ == sink_basin_id) keep_nearest_instance(want, *put_basin_centre_);
@@ -794,8 +790,12 @@ class agent {
   /// often missed on one frame and found on the next). With no such cells (the put left it out of
   /// view: walk_around_hidden_put), FILM's rule.
   void keep_instances_in_receptacle(class_id want) {
-    if (!put_place_.any) return;
-    instances_on(want, put_place_.cells);
+    if (put_place_.any) keep_instances_on(want, put_place_.cells);
+  }
+  /// Keeps (in counts_) only the instances of `want` that lie on `cells` (instances_on()); none
+  /// when no instance does.
+  void keep_instances_on(class_id want, const std::vector<std::uint8_t>& cells) {
+    instances_on(want, cells);
     for (std::size_t k = 0; k < counts_.size(); ++k)
       if (!on_cells_[k]) counts_[k] = 0;
   }
