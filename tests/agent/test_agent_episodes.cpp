@@ -329,7 +329,13 @@ TEST_CASE("agent episodes: under degraded perception, pick_two finds where it pl
   const auto [with, without] = rule_on_and_off(trajs, base, [&](const auto& traj, std::uint64_t seed, bool on) {
     pick_put_log log;
     const std::string task = run_film_plus_with<film::degraded_perception>(
-        degraded_perception_seeded, traj, *alfred, seed, [&](film::agent_config& c) { c.put_cells_from_frame_change = on; },
+        degraded_perception_seeded, traj, *alfred, seed,
+        [&](film::agent_config& c) {
+          c.put_cells_from_frame_change = on;
+          // The twenty-first session's rule for a put left out of view also finds these placed
+          // objects (on the first receptacle) without the colour change: off, to test this one.
+          c.placed_unseen_on_first_receptacle = false;
+        },
         [&](film::sim::simulator& sim) { return logging_env{sim, log}; });
     const bool repicked = log.picked.size() >= 2 && !log.placed.empty() && log.picked[1] == log.placed[0];
     return std::pair{std::size_t{repicked ? 1u : 0u}, task};
