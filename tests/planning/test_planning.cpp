@@ -1,5 +1,6 @@
 #include <film/planning.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -429,6 +430,110 @@ TEST_CASE("planning: avoid_blocked_moves never repeats a MoveAhead blocked from 
   CHECK(avoided.second.second != 0);
 }
 
+TEST_CASE("planning: move_blocked_before() answers from the blocked-move memory, by cell and heading", "[planning]") {
+  const std::size_t n = 120;
+  map_fixture m(n);
+  m.goal[50 * n + 100] = 1;
+  const film::pose2 here = at({50, 50}, 0.0);
+  for (const bool avoid : {false, true}) {
+    INFO("avoid_blocked_moves " << avoid);
+    film::planning_config cfg;
+    cfg.avoid_blocked_moves = avoid;
+    film::navigator<> nav(n, n, cfg);
+    REQUIRE(nav.next_action(m.obs(), here, m.g()).action == film::action_kind::move_ahead);
+    CHECK_FALSE(nav.move_blocked_before(here));
+    (void)nav.next_action(m.obs(), here, m.g());  // it did not move: blocked
+    CHECK(nav.move_blocked_before(here) == avoid);
+    CHECK(nav.move_blocked_before({here.x_m + 0.01, here.y_m - 0.01, 360.0}) == avoid);  // same cell, same heading
+    CHECK_FALSE(nav.move_blocked_before({here.x_m, here.y_m, 90.0}));                   // another heading
+    CHECK_FALSE(nav.move_blocked_before(at({50, 45}, 0.0)));                            // another cell
+    nav.reset();
+    CHECK_FALSE(nav.move_blocked_before(here));
+  }
+}
+
+namespace {
+// A navigator on the relaxed map's settings with the blocked-move memory (and
+// relaxed_keeps_blocked_moves = `keep`) after a MoveAhead from `here` toward `open_map`'s goal was
+// blocked (the second decision sees the same pose).
+film::navigator<> blocked_at(const map_fixture& open_map, const film::pose2& here, bool keep) {
+  film::planning_config cfg;
+  cfg.relaxed_obstacle_dilation = 2;
+  cfg.avoid_blocked_moves = true;
+  cfg.relaxed_keeps_blocked_moves = keep;
+  film::navigator<> nav(open_map.n, open_map.n, cfg);
+  REQUIRE(nav.next_action(open_map.obs(), here, open_map.g()).action == film::action_kind::move_ahead);
+  (void)nav.next_action(open_map.obs(), here, open_map.g());
+  return nav;
+}
+}  // namespace
+
+TEST_CASE("planning: relaxed_keeps_blocked_moves keeps a blocked move's strip on the relaxed map, at the initial width",
+          "[planning]") {
+  const std::size_t n = 240;
+  map_fixture open_map(n);
+  open_map.goal[50 * n + 200] = 1;
+  map_fixture sealed(n);
+  sealed.goal = open_map.goal;
+  sealed.box(25, 76, 25, 76, 3);  // about 2 m² inside: the strip does not box the agent in
+  const film::pose2 here = at({50, 50}, 0.0);
+  // Blocked at `here` (first collision: width 10, rows 47-56 of columns 55-56), then sealed in the
+  // box, where the goal is unreachable on both maps: the relaxed map is entered.
+  const auto strip_after_relaxing = [&](bool keep) {
+    film::navigator<> nav = blocked_at(open_map, here, keep);
+    const auto cm = nav.collision_map();
+    REQUIRE(cm(47, 55) != 0);
+    REQUIRE(cm(56, 56) != 0);
+    (void)nav.next_action(sealed.obs(), at({50, 45}, 0.0), sealed.g());
+    REQUIRE(nav.relaxed());
+    std::vector<std::uint8_t> out(n * n);
+    for (std::size_t r = 0; r < n; ++r)
+      for (std::size_t c = 0; c < n; ++c) out[r * n + c] = cm(r, c);
+    return out;
+  };
+  const auto forgotten = strip_after_relaxing(false), kept = strip_after_relaxing(true);
+  CHECK(std::count(forgotten.begin(), forgotten.end(), std::uint8_t{1}) == 0);
+  // Width 5 (rows 49-53) of columns 55-56, nothing else.
+  for (std::size_t r = 0; r < n; ++r)
+    for (std::size_t c = 0; c < n; ++c) {
+      INFO("cell " << r << ", " << c);
+      REQUIRE((kept[r * n + c] != 0) == (r >= 49 && r <= 53 && (c == 55 || c == 56)));
+    }
+}
+
+TEST_CASE("planning: relaxed_keeps_blocked_moves forgets the strips too when they box the agent in", "[planning]") {
+  // A pocket (rows/cols 20-35, 2 cells thick) whose only exit is a 5-cell gap in its right wall,
+  // which FILM's 4x4 dilation closes and the relaxed map opens. The agent was blocked facing the
+  // gap: its strip (columns 33-34, rows 27-31) closes the gap again, and the pocket is < 1 m².
+  const std::size_t n = 240;
+  map_fixture open_map(n);
+  open_map.goal[28 * n + 200] = 1;
+  map_fixture pocket(n);
+  pocket.goal = open_map.goal;
+  pocket.box(20, 36, 20, 36, 2);
+  for (std::size_t r = 26; r < 31; ++r)
+    for (std::size_t c = 34; c < 36; ++c) pocket.obstacle[r * n + c] = 0.0f;
+  const film::pose2 here = at({28, 28}, 0.0);
+  const auto after_blocked_move = [&](bool keep) {
+    film::navigator<> nav = blocked_at(open_map, here, keep);
+    // One cell to the left (at `here` itself the veto would mark the strip again after the plan).
+    const film::nav_decision d = nav.next_action(pocket.obs(), at({28, 27}, 0.0), pocket.g());
+    REQUIRE(nav.relaxed());
+    const auto cm = nav.collision_map();
+    std::size_t marked = 0;
+    for (std::size_t r = 0; r < n; ++r)
+      for (std::size_t c = 0; c < n; ++c) marked += cm(r, c) != 0;
+    return std::make_pair(d, marked);
+  };
+  for (const bool keep : {false, true}) {
+    INFO("relaxed_keeps_blocked_moves " << keep);
+    const auto [d, marked] = after_blocked_move(keep);
+    CHECK(marked == 0);
+    CHECK(d.real_goal);  // through the gap, not a wall goal inside the pocket
+    CHECK(std::isfinite(d.goal_distance_cells));
+  }
+}
+
 TEST_CASE("planning: stop_when_blocked_near_goal stops a blocked agent within 0.55 m of a heavily dilated goal",
           "[planning]") {
   // A counter (solid block, 0.5 m deep) with the goal on it 2-4 cells behind its front: reachable
@@ -516,6 +621,9 @@ TEST_CASE("planning: bad configuration and shapes throw", "[planning][errors]") 
   cfg = {};
   cfg.relaxed_obstacle_dilation = 4;
   REQUIRE_THROWS_WITH(film::navigator<>(10, 10, cfg), Contains("relaxed_obstacle_dilation 4 must be < obstacle_dilation 4"));
+  cfg = {};
+  cfg.relaxed_keeps_blocked_moves = true;
+  REQUIRE_THROWS_WITH(film::navigator<>(10, 10, cfg), Contains("relaxed_keeps_blocked_moves needs avoid_blocked_moves"));
   cfg = {};
   cfg.cell_size_m = -1;
   REQUIRE_THROWS_WITH(film::navigator<>(10, 10, cfg), Contains("cell_size_m -1"));

@@ -172,6 +172,7 @@ class navigator {
           relaxed_ = true;
           std::fill(collision_.begin(), collision_.end(), std::uint8_t{0});  // strips marked so far
           build_traversable(obstacle, agent);
+          if (cfg_.relaxed_keeps_blocked_moves && !blocked_.empty()) keep_blocked_strips(obstacle, agent, agent_p);
           degree_ = 0;
           d_agent = solve_target(found, agent_p);
           if (!std::isfinite(d_agent)) d_agent = grow_goal_dilation(found, agent_p);
@@ -223,6 +224,12 @@ class navigator {
   /// MoveAheads replaced by a turn since construction because they had been blocked from the same
   /// cell and heading (planning_config::avoid_blocked_moves).
   [[nodiscard]] std::size_t vetoed_moves() const noexcept { return vetoed_; }
+  /// Whether a MoveAhead from `pose` (map frame, metres, degrees: its cell and heading) was blocked
+  /// before in this episode; always false without planning_config::avoid_blocked_moves, which
+  /// keeps that memory.
+  [[nodiscard]] bool move_blocked_before(const pose2& pose) const {
+    return (blocked_headings(pose, grid_geometry(rows_, cols_, cfg_.cell_size_m)) & heading_bit(pose)) != 0;
+  }
 
   /// True while the traversable map uses planning_config::relaxed_obstacle_dilation (until the
   /// goal changes).
@@ -262,23 +269,24 @@ class navigator {
   [[nodiscard]] std::size_t resumed_solves() const noexcept { return resumes_; }
 
  private:
-  // A blocked MoveAhead: the agent's cell and its heading in whole degrees in [0, 360).
+  // A blocked MoveAhead: the agent's cell and its heading in whole degrees in [0, 360) (the key),
+  // and the pose it was issued from (planning_config::relaxed_keeps_blocked_moves marks its strip).
   struct blocked_move {
     cell at;
     int heading_deg;
-    bool operator==(const blocked_move&) const = default;
+    pose2 from;
   };
   // The heading in whole degrees in [0, 360).
   [[nodiscard]] static int heading_key(const pose2& pose) {
     const int h = static_cast<int>(std::lround(pose.theta_deg)) % 360;
     return h < 0 ? h + 360 : h;
   }
-  [[nodiscard]] static blocked_move blocked_key(const pose2& pose, const grid_geometry& geo) {
-    return {geo.clamp(geo.to_cell(pose)), heading_key(pose)};
-  }
   void remember_blocked_move(const pose2& pose, const grid_geometry& geo) {
-    const blocked_move k = blocked_key(pose, geo);
-    if (std::find(blocked_.begin(), blocked_.end(), k) == blocked_.end()) blocked_.push_back(k);
+    const cell at = geo.clamp(geo.to_cell(pose));
+    const int heading = heading_key(pose);
+    if (std::none_of(blocked_.begin(), blocked_.end(),
+                     [&](const blocked_move& b) { return b.at == at && b.heading_deg == heading; }))
+      blocked_.push_back({at, heading, pose});
   }
   // The bit of blocked_headings() for the pose's heading; 0 off the four lattice headings.
   [[nodiscard]] static unsigned heading_bit(const pose2& pose) {
@@ -298,6 +306,23 @@ class navigator {
   void finish(const pose2& pose, action_kind a) {
     last_pose_ = pose;
     last_action_ = a;
+  }
+
+  // planning_config::relaxed_keeps_blocked_moves, on the relaxed map just built without strips:
+  // marks the strips of the remembered blocked moves again (initial width) and rebuilds, unless
+  // they box the agent in: its 4-connected region shrinks, to less than planning_config::boxed_in_area_m2.
+  void keep_blocked_strips(strided_view<const float, 2> obstacle, cell agent, cell agent_p) {
+    if (trav_[static_cast<std::size_t>(agent_p.row) * pcol_ + static_cast<std::size_t>(agent_p.col)] == 0) return;
+    mark_agent_region(agent_p);
+    const std::size_t free_region = region_.size();
+    const mask_view coll = make_view(collision_.data(), rows_, cols_);
+    for (const blocked_move& b : blocked_) (void)mark_collision(b.from, b.from, cfg_.collision_width, cfg_, coll);
+    build_traversable(obstacle, agent);
+    mark_agent_region(agent_p);
+    const double area_m2 = static_cast<double>(region_.size()) * cfg_.cell_size_m * cfg_.cell_size_m;
+    if (area_m2 >= cfg_.boxed_in_area_m2 || region_.size() == free_region) return;
+    std::fill(collision_.begin(), collision_.end(), std::uint8_t{0});  // they box the agent in
+    build_traversable(obstacle, agent);
   }
 
   // §2.2: the padded traversable map into trav_, with the configured obstacle dilation or, while

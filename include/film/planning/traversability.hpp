@@ -102,6 +102,20 @@ struct planning_config {
   /// when the short-term goal lies beside a strip. In film+ since the eleventh session
   /// (docs/planning.md).
   bool avoid_blocked_moves = false;
+  /// Not in FILM (false = as relaxed_obstacle_dilation says). With avoid_blocked_moves: when the
+  /// relaxed map forgets the collision strips, the strip of every MoveAhead remembered as blocked
+  /// is marked again at the initial collision_width (FILM's widening, up to collision_width_max, is
+  /// what closes a room's gaps; a move known to be blocked stays blocked). Without it, a planner
+  /// that entered the relaxed map routes the agent through a move it will not issue again: the
+  /// veto turns the agent away there, the strip marked then makes the goal unreachable, and after
+  /// the next goal change (a new search goal every 25 decisions, §3.1) the relaxed retry forgets
+  /// it again, a cycle that lasts until the step limit. When those strips shrink the agent's
+  /// 4-connected traversable region to less than `boxed_in_area_m2` (they box it in where the map's
+  /// obstacles close the other ways out, which the relaxed map is there to open), they are
+  /// forgotten too, as without the option (docs/planning.md).
+  bool relaxed_keeps_blocked_moves = false;
+  /// relaxed_keeps_blocked_moves: a region smaller than this boxes the agent in, m² (1 m² = 400 cells of 5 cm).
+  double boxed_in_area_m2 = 1.0;
   /// Not in FILM (false = FILM). Under heavy goal dilation (degree ≥ heavy_dilation_degree) §2.5
   /// stops only 0.35 m from the dilated goal. Next to a counter or sink the agent often cannot get
   /// that close: it stands 0.35–0.55 m away, the short-term goal is a goal cell straight ahead (goal
@@ -135,6 +149,11 @@ struct planning_config {
                     " must be > 0");
     detail::require(fmm_order == 1 || fmm_order == 2, "film::planning_config::validate(): fmm_order ", fmm_order,
                     " must be 1 or 2");
+    detail::require(std::isfinite(boxed_in_area_m2) && boxed_in_area_m2 >= 0,
+                    "film::planning_config::validate(): boxed_in_area_m2 ", boxed_in_area_m2, " must be finite and >= 0");
+    detail::require(!relaxed_keeps_blocked_moves || avoid_blocked_moves,
+                    "film::planning_config::validate(): relaxed_keeps_blocked_moves needs avoid_blocked_moves (the "
+                    "navigator remembers blocked moves only with it)");
     detail::require(turn_threshold_deg > 0 && turn_threshold_deg < 180,
                     "film::planning_config::validate(): turn_threshold_deg ", turn_threshold_deg, " must be in (0, 180)");
   }
