@@ -13,6 +13,7 @@
 #include <film/testing/archetypes.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -95,6 +96,14 @@ std::vector<std::filesystem::path> valid_seen_trajectories(const std::filesystem
 // the larger map the agent takes other paths through these episodes, where the traced failure
 // no longer occurs either way.
 void use_films_map(film::agent_config& c) { c.grid = film::grid_geometry{}; }
+// film+ without the twenty-second session's blocked-move rules (the planner's
+// relaxed_keeps_blocked_moves, the agent's ahead_free_uses_blocked_moves), for a rule whose failure
+// was traced before them: they change the agent's paths, and on the new paths some of these
+// episodes no longer meet the traced failure without the rule under test either.
+void without_blocked_move_rules(film::agent_config& c) {
+  c.planning.relaxed_keeps_blocked_moves = false;
+  c.ahead_free_uses_blocked_moves = false;
+}
 // How the episode's world is built: the importer's and the simulator's options.
 struct world_options {
   film::sim::import_options import{};
@@ -305,7 +314,11 @@ TEST_CASE("agent episodes: pick_two does not pick up again an object it placed o
                                                                                  const world_options& world, bool on) {
     pick_put_log log;
     (void)run_film_plus(
-        traj, *alfred, seed, [&](film::agent_config& c) { c.placed_unseen_on_first_receptacle = on; },
+        traj, *alfred, seed,
+        [&](film::agent_config& c) {
+          without_blocked_move_rules(c);  // with them, one of the two no longer re-picks without the rule
+          c.placed_unseen_on_first_receptacle = on;
+        },
         [&](film::sim::simulator& sim) { return logging_env{sim, log}; }, world);
     return std::size_t{log.picked.size() >= 2 && !log.placed.empty() && log.picked[1] == log.placed[0] ? 1u : 0u};
   });
@@ -590,6 +603,86 @@ std::pair<rule_run, rule_run> successes_on_and_off(const std::vector<std::filesy
 }
 }  // namespace
 
+TEST_CASE("agent episodes: a move known to be blocked stays blocked on the relaxed map (relaxed_keeps_blocked_moves)",
+          "[agent][e2e][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  // valid_seen 254 and 326 (a cup and a plate on a dining table) and 505 (a microwave on a counter),
+  // gt perception, film_eval's seeds (twenty-second session): the relaxed map forgot the strip of
+  // a blocked move, the planner's path went through it, the veto turned the agent away and marked
+  // it, the goal became unreachable, and the next search goal's relaxed retry forgot it again, a
+  // cycle of 25-50 actions until the step limit.
+  const std::vector<eval_episode> episodes{
+      {"pick_and_place_with_movable_recep-ButterKnife-Cup-DiningTable-23/trial_T20190908_233553_192059", 1, 254},
+      {"pick_and_place_with_movable_recep-Spoon-Plate-DiningTable-15/trial_T20190907_112652_334388", 1, 326},
+      {"pick_cool_then_place_in_recep-Egg-None-Microwave-20/trial_T20190908_051942_388647", 0, 505}};
+  const eval_on_off r = eval_episodes_on_and_off(*alfred, "valid_seen", episodes, [&](const auto& traj, std::uint64_t seed,
+                                                                                      const world_options& world, bool on) {
+    bool success = false;
+    (void)run_film_plus(
+        traj, *alfred, seed, [&](film::agent_config& c) { c.planning.relaxed_keeps_blocked_moves = on; },
+        [&](film::sim::simulator& sim) { return goal_env{sim, success}; }, world);
+    return std::size_t{success ? 1u : 0u};
+  });
+  INFO("successful episodes of 3:" << r.tasks);
+  CHECK(r.with == 3);
+  CHECK(r.without == 0);
+}
+
+namespace {
+// Passes every step to the simulator and counts in `repeated` the MoveAheads blocked from a pose
+// (position and heading) from which a MoveAhead was blocked before.
+struct repeated_bump_env {
+  film::sim::simulator& sim;
+  std::size_t& repeated;
+  std::vector<std::array<long, 3>> blocked{};
+  film::observation reset() { return sim.reset(); }
+  film::step_result step(const film::action& a) {
+    const auto& ag = sim.state().agent;
+    const std::array<long, 3> pose{std::lround(ag.x_m * 100), std::lround(ag.z_m * 100), ag.yaw_deg};
+    film::step_result r = sim.step(a);
+    if (a.kind == film::action_kind::move_ahead && !r.success) {
+      if (std::find(blocked.begin(), blocked.end(), pose) != blocked.end()) ++repeated;
+      else blocked.push_back(pose);
+    }
+    return r;
+  }
+};
+}  // namespace
+
+TEST_CASE("agent episodes: a side step does not repeat a move known to be blocked (ahead_free_uses_blocked_moves)",
+          "[agent][e2e][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  // valid_seen 466 (gt perception) and 686 (degraded), film_eval's seeds (twenty-second session):
+  // the navigator never repeats a blocked MoveAhead, but SideStep's move read only the map.
+  const std::vector<eval_episode> gt{
+      {"pick_cool_then_place_in_recep-Apple-None-GarbageCan-2/trial_T20190906_195943_081289", 0, 466}};
+  const std::vector<eval_episode> degraded{
+      {"pick_heat_then_place_in_recep-TomatoSliced-None-CounterTop-12/trial_T20190907_102658_284984", 4, 686}};
+  const auto edit = [](bool on) { return [on](film::agent_config& c) { c.ahead_free_uses_blocked_moves = on; }; };
+  const eval_on_off r_gt = eval_episodes_on_and_off(*alfred, "valid_seen", gt, [&](const auto& traj, std::uint64_t seed,
+                                                                                   const world_options& world, bool on) {
+    std::size_t repeated = 0;
+    (void)run_film_plus(traj, *alfred, seed, edit(on), [&](film::sim::simulator& sim) { return repeated_bump_env{sim, repeated}; },
+                        world);
+    return repeated;
+  });
+  const eval_on_off r_deg = eval_episodes_on_and_off(*alfred, "valid_seen", degraded, [&](const auto& traj, std::uint64_t seed,
+                                                                                          const world_options& world, bool on) {
+    std::size_t repeated = 0;
+    (void)run_film_plus_with<film::degraded_perception>(
+        degraded_perception_seeded, traj, *alfred, seed, edit(on),
+        [&](film::sim::simulator& sim) { return repeated_bump_env{sim, repeated}; }, world);
+    return repeated;
+  });
+  INFO("repeated blocked moves: gt " << r_gt.with << " with, " << r_gt.without << " without; degraded " << r_deg.with
+       << " with, " << r_deg.without << " without;" << r_gt.tasks << r_deg.tasks);
+  CHECK(r_gt.with == 0);
+  CHECK(r_deg.with == 0);
+  CHECK(r_gt.without + r_deg.without > 0);
+}
+
 TEST_CASE("agent episodes: a target inside a closed fridge or microwave is found by opening it (search_inside_receptacles)",
           "[agent][e2e][data]") {
   const auto alfred = film::testing::alfred_data_dir();
@@ -765,6 +858,7 @@ TEST_CASE("agent episodes: a receptacle seen out of reach where the planner stop
   INFO("base seed " << base);
   const auto [with, without] = successes_on_and_off(trajs, *alfred, base, [](film::agent_config& c, bool on) {
     use_films_map(c);  // on film+'s 16 m map 3 of the 4 succeed without the rule too
+    without_blocked_move_rules(c);  // with them 2 of the 4 succeed without the rule too
     if (!on) c.automaton.approach_seen_target_moves = 0;
   });
   INFO("successful episodes of 4: with the rule " << with.count << with.tasks << "; without " << without.count

@@ -111,6 +111,16 @@ struct reparse_record {
 };
 
 namespace detail {
+/// True when `pred(j)` holds for the flat index j of cell `c` or of one of its 8 neighbours that
+/// lie inside a `rows` × `cols` plane. Internal.
+template <class Pred>
+[[nodiscard]] bool any_in_neighbourhood(cell c, std::int64_t rows, std::int64_t cols, Pred&& pred) {
+  for (std::int64_t r = std::max<std::int64_t>(c.row - 1, 0); r <= std::min<std::int64_t>(c.row + 1, rows - 1); ++r)
+    for (std::int64_t cc = std::max<std::int64_t>(c.col - 1, 0); cc <= std::min<std::int64_t>(c.col + 1, cols - 1); ++cc)
+      if (pred(static_cast<std::size_t>(r * cols + cc))) return true;
+  return false;
+}
+
 /// Where the agent saw something (agent_config::place_second_with_first, exclude_placed_from_view):
 /// map cells and, per cell, the range of heights its points had there. Internal.
 struct seen_place {
@@ -144,12 +154,9 @@ struct seen_place {
   /// cell and within `tolerance_m` of the heights seen there. `cols` is the plane's row length.
   [[nodiscard]] bool near(cell c, float z_m, float tolerance_m, std::int64_t cols) const noexcept {
     const std::int64_t rows = static_cast<std::int64_t>(cells.size()) / cols;
-    for (std::int64_t r = std::max<std::int64_t>(c.row - 1, 0); r <= std::min<std::int64_t>(c.row + 1, rows - 1); ++r)
-      for (std::int64_t cc = std::max<std::int64_t>(c.col - 1, 0); cc <= std::min<std::int64_t>(c.col + 1, cols - 1); ++cc) {
-        const auto j = static_cast<std::size_t>(r * cols + cc);
-        if (cells[j] && z_m >= low_m[j] - tolerance_m && z_m <= high_m[j] + tolerance_m) return true;
-      }
-    return false;
+    return any_in_neighbourhood(c, rows, cols, [&](std::size_t j) {
+      return cells[j] && z_m >= low_m[j] - tolerance_m && z_m <= high_m[j] + tolerance_m;
+    });
   }
 };
 }  // namespace detail
@@ -597,7 +604,7 @@ class agent {
     if (hidden_repick(cls)) keep_instances_on(want, hidden_zone_);  // walk_around_hidden_put: only one in the receptacle
     if (restricts_to_first(cls)) keep_first_receptacle(want);
     if (put_view_ && !holding_ && cls == put_receptacle_) keep_most_overlapping(want, put_target_mask_);
-    if (cls == faucet_id && put_basin_centre_ && put_receptacle_ == sink_basin_id) keep_nearest_instance(want, *put_basin_centre_);
+    if (cls == faucet_id && put_basin_centre_) keep_nearest_instance(want, *put_basin_centre_);  // set by a SinkBasin put
     const auto best = static_cast<std::int32_t>(std::max_element(counts_.begin(), counts_.end()) - counts_.begin());
     if (counts_[static_cast<std::size_t>(best)] == 0) return;
     for (std::size_t i = 0; i < n; ++i) out[i] = (labels_[i] == want && instances_[i] == best) ? 1 : 0;
@@ -626,27 +633,27 @@ class agent {
       f(i, cfg_.grid.to_cell(pose_.x_m + p.y_m * ct + p.x_m * st, pose_.y_m + p.y_m * st - p.x_m * ct), p.z_m);
     }
   }
+  /// for_each_pixel_point() over the pixels of the instances of label `want`: `f(instance, map
+  /// cell, height in metres)`.
+  template <class F>
+  void for_each_instance_point(class_id want, F&& f) const {
+    for_each_pixel_point([&](std::size_t i) { return labels_[i] == want && instances_[i] >= 0; },
+                         [&](std::size_t i, cell c, double z) { f(static_cast<std::size_t>(instances_[i]), c, z); });
+  }
   /// True when `c` or one of its 8 neighbours is set in `cells` (a map plane).
   [[nodiscard]] bool near_set(const std::vector<std::uint8_t>& cells, cell c) const noexcept {
-    const std::int64_t rows = static_cast<std::int64_t>(map_.rows()), cols = static_cast<std::int64_t>(map_.cols());
-    for (std::int64_t dr = -1; dr <= 1; ++dr)
-      for (std::int64_t dc = -1; dc <= 1; ++dc) {
-        const std::int64_t r = c.row + dr, cc = c.col + dc;
-        if (r >= 0 && cc >= 0 && r < rows && cc < cols && cells[static_cast<std::size_t>(r * cols + cc)] != 0) return true;
-      }
-    return false;
+    return detail::any_in_neighbourhood(c, static_cast<std::int64_t>(map_.rows()), static_cast<std::int64_t>(map_.cols()),
+                                        [&](std::size_t j) { return cells[j] != 0; });
   }
   /// Per instance of label `want` in the frame: whether most of its pixels (with depth) lie within
   /// one cell of `cells`. Fills on_cells_ (indexed like counts_).
   void instances_on(class_id want, const std::vector<std::uint8_t>& cells) {
     hits_.assign(counts_.size(), 0);
     seen_.assign(counts_.size(), 0);
-    for_each_pixel_cell([&](std::size_t i) { return labels_[i] == want && instances_[i] >= 0; },
-                        [&](std::size_t i, cell c) {
-                          const auto k = static_cast<std::size_t>(instances_[i]);
-                          ++seen_[k];
-                          hits_[k] += near_set(cells, c) ? 1 : 0;
-                        });
+    for_each_instance_point(want, [&](std::size_t k, cell c, double) {
+      ++seen_[k];
+      hits_[k] += near_set(cells, c) ? 1 : 0;
+    });
     on_cells_.assign(counts_.size(), 0);
     for (std::size_t k = 0; k < counts_.size(); ++k) on_cells_[k] = seen_[k] > 0 && 2 * hits_[k] > seen_[k];
   }
@@ -670,12 +677,10 @@ class agent {
     seen_.assign(counts_.size(), 0);
     const auto tol = static_cast<float>(cfg_.same_place_height_tolerance_m);
     const auto cols = static_cast<std::int64_t>(map_.cols());
-    for_each_pixel_point([&](std::size_t i) { return labels_[i] == want && instances_[i] >= 0; },
-                         [&](std::size_t i, cell c, double z) {
-                           const auto k = static_cast<std::size_t>(instances_[i]);
-                           ++seen_[k];
-                           hits_[k] += place.near(c, static_cast<float>(z), tol, cols) ? 1 : 0;
-                         });
+    for_each_instance_point(want, [&](std::size_t k, cell c, double z) {
+      ++seen_[k];
+      hits_[k] += place.near(c, static_cast<float>(z), tol, cols) ? 1 : 0;
+    });
   }
   /// Whether instance k (after place_hits()) has at least `same_place_min_overlap` of its pixels
   /// where the place was seen.
@@ -703,13 +708,11 @@ class agent {
     hits_.assign(counts_.size(), 0);
     sum_row_.assign(counts_.size(), 0.0);
     sum_col_.assign(counts_.size(), 0.0);
-    for_each_pixel_cell([&](std::size_t i) { return labels_[i] == want && instances_[i] >= 0; },
-                        [&](std::size_t i, cell c) {
-                          const auto k = static_cast<std::size_t>(instances_[i]);
-                          ++hits_[k];
-                          sum_row_[k] += static_cast<double>(c.row);
-                          sum_col_[k] += static_cast<double>(c.col);
-                        });
+    for_each_instance_point(want, [&](std::size_t k, cell c, double) {
+      ++hits_[k];
+      sum_row_[k] += static_cast<double>(c.row);
+      sum_col_[k] += static_cast<double>(c.col);
+    });
     std::optional<std::size_t> best;
     double best_d2 = 0.0;
     for (std::size_t k = 0; k < counts_.size(); ++k) {
@@ -1213,7 +1216,8 @@ class agent {
 
   /// FILM_SPEC §5.5 SideStep (1): the two cells ahead of the agent (5 and 10 cm) are traversable in the
   /// planner's last traversable map (padded by planning.pad cells).
-  [[nodiscard]] bool ahead_free() const noexcept {
+  [[nodiscard]] bool ahead_free() const {
+    if (cfg_.ahead_free_uses_blocked_moves && navigator_.move_blocked_before(pose_)) return false;
     const const_mask_view trav = navigator_.traversable();
     const auto pad = static_cast<std::int32_t>(cfg_.planning.pad);
     double ct = 0, st = 0;

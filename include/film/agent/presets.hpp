@@ -24,6 +24,13 @@ struct agent_config {
   planning_config planning;           ///< the navigation planner (§2)
   automaton_config automaton;         ///< the subtask automaton (§5)
   std::size_t search_resample_decisions = 25;  ///< new search goal every this many decisions (`num_local_steps`, §3.1)
+  /// Not in FILM (false = FILM). The automaton's test of the space ahead (decision_facts::ahead_free:
+  /// SideStep's move, §5.5, and automaton_config::approach_seen_target_moves) also fails where the
+  /// navigator remembers a blocked MoveAhead from the agent's cell and heading
+  /// (planning_config::avoid_blocked_moves, navigator::move_blocked_before()). FILM's test reads
+  /// only the traversable map, so a side step repeats a blocked move, which counts toward ALFRED's
+  /// 10-failure limit again.
+  bool ahead_free_uses_blocked_moves = false;
   bool use_search_policy = true;      ///< FILM with its semantic search policy; false = uniform on the explorable area
   std::size_t policy_min_steps = 30;  ///< the policy is used only after this many simulator steps (§3.3 step 3)
   double held_object_near_m = 0.5;    ///< while holding an object, depths nearer than this are not mapped (§1.2)
@@ -281,12 +288,12 @@ inline constexpr double film_plus_learned_depth_visibility_m = 1.4;
 /// `visibility_capsule_distance`, `exclude_placed_from_view` with `put_cells_from_frame_change` and
 /// `placed_unseen_on_first_receptacle`, `repick_from_state_receptacle`, `walk_around_hidden_put`, `readmit_deleted_after_m` = 1,
 /// `readmit_deleted_when_visible`, `place_second_with_first`, `pick_up_receptacle_put_into`,
-/// `faucet_nearest_put_basin`, `target_sighting`,
+/// `faucet_nearest_put_basin`, `target_sighting`, `ahead_free_uses_blocked_moves`,
 /// `search_inside_receptacles` = {Fridge, Microwave}
 /// with `search_inside_after_failed_pickups` = 2 and `failed_pickup_receptacles` = {Cabinet, Drawer},
 /// `reparse_alternatives` = 10 after `reparse_after_decisions` = 400 (docs/agent.md), and the planner's
 /// `relaxed_obstacle_dilation` = 2, `fallback_from_first_decision`, `stop_when_blocked_near_goal`,
-/// `square_goal_fallback` = 18 and `avoid_blocked_moves` (docs/planning.md).
+/// `square_goal_fallback` = 18, `avoid_blocked_moves` and `relaxed_keeps_blocked_moves` (docs/planning.md).
 inline void enable_film_plus(agent_config& c, depth_source depth = depth_source::ground_truth) {
   c.grid = grid_geometry(film_plus_map_cells, film_plus_map_cells, c.grid.cell_size_m());
   if (depth == depth_source::learned) c.automaton.visibility_distance_m = film_plus_learned_depth_visibility_m;
@@ -297,6 +304,8 @@ inline void enable_film_plus(agent_config& c, depth_source depth = depth_source:
   c.planning.fallback_from_first_decision = true;
   c.planning.turn_on_blocked_diagonal = true;
   c.planning.avoid_blocked_moves = true;
+  c.planning.relaxed_keeps_blocked_moves = true;
+  c.ahead_free_uses_blocked_moves = true;
   c.automaton.waive_centring_after_failed_side_steps = 2;
   c.automaton.approach_seen_target_moves = 4;
   c.automaton.low_target_looks = 2;
