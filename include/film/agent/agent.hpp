@@ -1215,7 +1215,8 @@ class agent {
   }
 
   /// FILM_SPEC §5.5 SideStep (1): the two cells ahead of the agent (5 and 10 cm) are traversable in the
-  /// planner's last traversable map (padded by planning.pad cells).
+  /// planner's last traversable map (padded by planning.pad cells), and, with
+  /// agent_config::ahead_free_uses_blocked_moves, no MoveAhead from here was blocked before.
   [[nodiscard]] bool ahead_free() const {
     if (cfg_.ahead_free_uses_blocked_moves && navigator_.move_blocked_before(pose_)) return false;
     const const_mask_view trav = navigator_.traversable();
