@@ -312,6 +312,8 @@ class navigator {
   // marks the strips of the remembered blocked moves again (initial width) and rebuilds, unless
   // they box the agent in: its 4-connected region shrinks, to less than planning_config::boxed_in_area_m2.
   void keep_blocked_strips(strided_view<const float, 2> obstacle, cell agent, cell agent_p) {
+    // With agent_clearance = 0 the agent's own cell can be blocked: no region to measure, and the
+    // strips stay forgotten.
     if (trav_[static_cast<std::size_t>(agent_p.row) * pcol_ + static_cast<std::size_t>(agent_p.col)] == 0) return;
     mark_agent_region(agent_p);
     const std::size_t free_region = region_.size();
