@@ -112,6 +112,54 @@ struct fmm_result {
 
 namespace detail {
 
+/// A queue without `cursor()`: its member functions in the cursor's shape. Internal.
+template <class Queue>
+struct member_cursor {
+  Queue& queue;
+  [[nodiscard]] bool empty() const noexcept { return queue.empty(); }
+  [[nodiscard]] double top_key() const noexcept { return queue.top_key(); }
+  void push(std::uint32_t cell, double key) noexcept { queue.push(cell, key); }
+  void update(std::uint32_t cell, double key) noexcept { queue.update(cell, key); }
+  void lower(std::uint32_t cell, double old_key, double new_key) noexcept { queue.lower(cell, old_key, new_key); }
+  std::uint32_t pop(double& key) noexcept { return queue.pop(key); }
+};
+/// The queue's cursor (its state in locals), or its member functions. Internal.
+template <class Queue>
+auto queue_cursor(Queue& queue) noexcept {
+  if constexpr (requires { queue.cursor(); })
+    return queue.cursor();
+  else
+    return member_cursor<Queue>{queue};
+}
+/// Hands a cursor's state back to its queue (nothing to do for `member_cursor`). Internal.
+template <class Queue, class Cursor>
+void queue_commit(Queue& queue, const Cursor& cursor) noexcept {
+  if constexpr (requires { queue.commit(cursor); }) queue.commit(cursor);
+}
+
+/// Hands a march's locals back when it returns: the queue's cursor, the frozen count and
+/// largest value, and (exact queue) the freezing-order counters. Internal.
+template <class Queue, class Cursor>
+struct march_commit {
+  fmm_workspace<Queue>& ws;
+  Cursor& cursor;
+  std::size_t& frozen_out;
+  const std::size_t& frozen;
+  double& max_value_out;
+  const double& max_value;
+  const std::uint32_t& groups;
+  const std::size_t& frozen_lo;
+  const std::size_t& frozen_hi;
+  ~march_commit() {
+    queue_commit(ws.queue_, cursor);
+    frozen_out = frozen;
+    max_value_out = max_value;
+    ws.groups_ = groups;
+    ws.frozen_lo_ = frozen_lo;
+    ws.frozen_hi_ = frozen_hi;
+  }
+};
+
 /// The marching loop for one (queue, order, speed) combination. Internal.
 template <class Queue, int Order, bool Speed>
 struct fmm_marcher {
@@ -127,21 +175,24 @@ struct fmm_marcher {
 
   static constexpr double max_double = std::numeric_limits<double>::max();
 
-  /// scikit-fmm's point update from the currently frozen neighbours; 0 = no real root. At order 2
-  /// a negative discriminant falls back to the first-order update, as scikit-fmm does.
-  [[nodiscard]] double update(std::size_t p) const noexcept {
+  /// scikit-fmm's point update of cell `p` from the frozen cells among `s` (states) and `d`
+  /// (values); 0 = no real root. At order 2 a negative discriminant falls back to the first-order
+  /// update, as scikit-fmm does.
+  [[nodiscard]] double update(const std::uint8_t* FILM_RESTRICT s, const double* FILM_RESTRICT d,
+                              std::size_t p) const noexcept {
     if constexpr (Order == 2) {
-      const double v = update_order<2>(p);
-      return v != 0.0 ? v : update_order<1>(p);
+      const double v = update_order<2>(s, d, p);
+      return v != 0.0 ? v : update_order<1>(s, d, p);
     } else {
-      return update_order<1>(p);
+      return update_order<1>(s, d, p);
     }
   }
+  /// The same on the workspace's arrays.
+  [[nodiscard]] double update(std::size_t p) const noexcept { return update(ws.state_.data(), ws.dist_.data(), p); }
 
   template <int O>
-  [[nodiscard]] double update_order(std::size_t p) const noexcept {
-    const double* FILM_RESTRICT d = ws.dist_.data();
-    const std::uint8_t* FILM_RESTRICT s = ws.state_.data();
+  [[nodiscard]] double update_order(const std::uint8_t* FILM_RESTRICT s, const double* FILM_RESTRICT d,
+                                    std::size_t p) const noexcept {
     const std::ptrdiff_t offs[2] = {static_cast<std::ptrdiff_t>(ws.stride_), 1};
     double a = 0.0, b = 0.0, c = 0.0;
     const bool negative = signed_front && ws.negative_[p] != 0;
@@ -200,59 +251,55 @@ struct fmm_marcher {
     return v + h_scale * std::sqrt(static_cast<double>(dr * dr + dc * dc));
   }
 
-  /// The queued cell n's value becomes `dn` (before `dist_[n]` is overwritten): any key change for
-  /// the exact queue, a lowered key (from the old value's key) for the untidy ones.
-  void set_key(std::size_t n, double dn) noexcept {
-    if constexpr (Queue::exact)
-      ws.queue_.update(static_cast<std::uint32_t>(n), key(dn, n));
-    else
-      ws.queue_.lower(static_cast<std::uint32_t>(n), key(ws.dist_[n], n), key(dn, n));
-  }
-
-  /// Updates (or reaches) the non-frozen neighbour `n`.
-  void relax(std::size_t n) noexcept {
-    std::uint8_t& sn = ws.state_[n];
-    if (sn == fmm_narrow) {
-      const double dn = update(n);
-      // The untidy queue may freeze a cell slightly above a queued neighbour; recomputing from it
-      // must not raise that neighbour, so non-exact queues only ever lower a tentative value.
-      if (dn != 0.0 && (Queue::exact || std::fabs(dn) < std::fabs(ws.dist_[n]))) {
-        set_key(n, dn);
-        ws.dist_[n] = dn;
-      }
-    } else if (sn == fmm_far) {
-      const double dn = update(n);
-      if (dn != 0.0) {
-        ws.dist_[n] = dn;
-        sn = fmm_narrow;
-        ws.queue_.push(static_cast<std::uint32_t>(n), key(dn, n));
-      }
-    }
-  }
-
   /// Runs the march from the frozen cells already in the workspace. Returns the status.
-  fmm_status march(std::size_t& frozen, std::size_t queries_left, double& max_value) noexcept {
-    auto& q = ws.queue_;
+  /// The workspace's arrays, the queue's state (its cursor) and the counters live in locals and
+  /// are handed back on return: a state byte store would otherwise make the compiler reload every
+  /// array pointer from the workspace.
+  fmm_status march(std::size_t& frozen_out, std::size_t queries_left, double& max_value_out) noexcept {
+    auto q = queue_cursor(ws.queue_);
+    std::size_t frozen = frozen_out;
+    double max_value = max_value_out;
+    std::uint32_t groups = ws.groups_;
+    std::size_t frozen_lo = ws.frozen_lo_, frozen_hi = ws.frozen_hi_;
+    const march_commit<Queue, decltype(q)> commit{ws, q, frozen_out, frozen, max_value_out, max_value,
+                                                  groups, frozen_lo, frozen_hi};
+    std::uint8_t* FILM_RESTRICT st = ws.state_.data();
+    double* FILM_RESTRICT d = ws.dist_.data();
+    std::uint32_t* FILM_RESTRICT order = Queue::exact ? ws.order_.data() : nullptr;
+    // The group of cells frozen together, in the workspace's buffer of one entry per cell (a
+    // group never holds a cell twice): no vector growth test on the march's path.
+    std::uint32_t* FILM_RESTRICT group = ws.group_.data();
+    const std::uint8_t* FILM_RESTRICT qm = ws.query_.data();
     const std::ptrdiff_t offs[4] = {-static_cast<std::ptrdiff_t>(ws.stride_), static_cast<std::ptrdiff_t>(ws.stride_),
                                     -1, 1};
     const double cap = opt.max_distance;
+    // The queued cell n's value becomes dn: any key change for the exact queue; for the untidy
+    // ones only a lower value (the untidy queue may freeze a cell slightly above a queued
+    // neighbour, and recomputing from it must not raise that neighbour).
+    const auto requeue = [&](std::size_t n, double dn) noexcept {
+      if (dn == 0.0) return;
+      if constexpr (Queue::exact) {
+        q.update(static_cast<std::uint32_t>(n), key(dn, n));
+      } else {
+        if (!(std::fabs(dn) < std::fabs(d[n]))) return;
+        q.lower(static_cast<std::uint32_t>(n), key(d[n], n), key(dn, n));
+      }
+      d[n] = dn;
+    };
     while (!q.empty()) {
       double k = 0.0;
       const std::uint32_t p = q.pop(k);
-      const double v = std::fabs(ws.dist_[p]);
+      const double v = std::fabs(d[p]);
       if (k > level) {  // complete_query_level: every cell up to the queries' level is frozen
-        ws.state_[p] = fmm_far;
+        st[p] = fmm_far;
         return fmm_status::queries_frozen;
       }
       if (v > cap) {
-        ws.state_[p] = fmm_far;  // back out of the band; reported as +inf
+        st[p] = fmm_far;  // back out of the band; reported as +inf
         return fmm_status::capped;
       }
-      // The group of cells frozen together, in the workspace's buffer of one entry per cell (a
-      // group never holds a cell twice): no vector growth test on the march's path.
-      std::uint32_t* const group = ws.group_.data();
       std::size_t group_size = 0;
-      ws.state_[p] = fmm_frozen;
+      st[p] = fmm_frozen;
       group[group_size++] = p;
       if constexpr (Queue::exact) {
         // scikit-fmm freezes every cell whose key equals the popped one before updating any
@@ -260,44 +307,46 @@ struct fmm_marcher {
         while (!q.empty() && q.top_key() == k) {
           double k2 = 0.0;
           const std::uint32_t p2 = q.pop(k2);
-          ws.state_[p2] = fmm_frozen;
+          st[p2] = fmm_frozen;
           group[group_size++] = p2;
         }
+        ++groups;  // the freezing order, for fast_marching_resume()
       }
-      const std::span<const std::uint32_t> members(group, group_size);
       bool done = false;
-      if constexpr (Queue::exact) ++ws.groups_;  // the freezing order, for fast_marching_resume()
-      for (std::uint32_t g : members) {
+      for (std::size_t i = 0; i < group_size; ++i) {
+        const std::uint32_t g = group[i];
         if constexpr (Queue::exact) {
-          ws.order_[g] = ws.groups_;
-          ws.frozen_lo_ = g < ws.frozen_lo_ ? g : ws.frozen_lo_;  // the rows fast_marching_resume() visits
-          ws.frozen_hi_ = g > ws.frozen_hi_ ? g : ws.frozen_hi_;
+          order[g] = groups;
+          frozen_lo = g < frozen_lo ? g : frozen_lo;  // the rows fast_marching_resume() visits
+          frozen_hi = g > frozen_hi ? g : frozen_hi;
         }
-        const double vg = std::fabs(ws.dist_[g]);
+        const double vg = std::fabs(d[g]);
         if (vg > max_value) max_value = vg;
-        if (ws.query_[g] != 0 && --queries_left == 0) done = true;
+        if (qm[g] != 0 && --queries_left == 0) done = true;
       }
       frozen += group_size;
       if (done) {
         if (!opt.complete_query_level) return fmm_status::queries_frozen;
         level = max_value;  // not below any query's value
       }
-      for (std::uint32_t g : members) {
-        for (std::size_t dir = 0; dir < 4; ++dir) {
-          const std::size_t n = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(g) + offs[dir]);
-          const std::uint8_t sn = ws.state_[n];
-          if (sn == fmm_narrow || sn == fmm_far) {
-            relax(n);
+      for (std::size_t i = 0; i < group_size; ++i) {
+        const auto g = static_cast<std::ptrdiff_t>(group[i]);
+        for (std::ptrdiff_t off : offs) {
+          const auto n = static_cast<std::size_t>(g + off);
+          const std::uint8_t sn = st[n];
+          if (sn == fmm_narrow) {
+            requeue(n, update(st, d, n));
+          } else if (sn == fmm_far) {
+            const double dn = update(st, d, n);
+            if (dn != 0.0) {
+              d[n] = dn;
+              st[n] = fmm_narrow;
+              q.push(static_cast<std::uint32_t>(n), key(dn, n));
+            }
           } else if (Order == 2 && sn == fmm_frozen) {
             // The second-order stencil of the cell two steps away now includes g: update it.
-            const std::size_t n2 = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(g) + 2 * offs[dir]);
-            if (ws.state_[n2] == fmm_narrow) {
-              const double d2 = update(n2);
-              if (d2 != 0.0 && (Queue::exact || std::fabs(d2) < std::fabs(ws.dist_[n2]))) {
-                set_key(n2, d2);
-                ws.dist_[n2] = d2;
-              }
-            }
+            const auto n2 = static_cast<std::size_t>(g + 2 * off);
+            if (st[n2] == fmm_narrow) requeue(n2, update(st, d, n2));
           }
         }
       }
@@ -411,19 +460,10 @@ struct fmm_core {
     // The counters in locals too (through the references they were read-modify-writes in memory).
     std::size_t frozen = frozen_out;
     double max_value = max_value_out;
-    struct commit_on_return {
-      Queue& queue;
-      decltype(q)& ring;
-      std::size_t& frozen_out;
-      const std::size_t& frozen;
-      double& max_value_out;
-      const double& max_value;
-      ~commit_on_return() {
-        queue.commit(ring);
-        frozen_out = frozen;
-        max_value_out = max_value;
-      }
-    } commit{ws.queue_, q, frozen_out, frozen, max_value_out, max_value};
+    const std::uint32_t groups = ws.groups_;  // exact queue only: kept as they are
+    const std::size_t frozen_lo = ws.frozen_lo_, frozen_hi = ws.frozen_hi_;
+    const march_commit<Queue, decltype(q)> commit{ws, q, frozen_out, frozen, max_value_out, max_value,
+                                                  groups, frozen_lo, frozen_hi};
     std::uint8_t* FILM_RESTRICT st = ws.state_.data();
     double* FILM_RESTRICT d = ws.dist_.data();
     const std::uint8_t* FILM_RESTRICT qm = ws.query_.data();
@@ -538,7 +578,7 @@ struct fmm_core {
     };
     const auto lower = [&](std::ptrdiff_t n, double dn, std::int64_t r, std::int64_t c) noexcept {
       const double old = d[n];
-      if (dn < old) {  // the untidy queue never raises a tentative value (see `relax`)
+      if (dn < old) {  // the untidy queue never raises a tentative value (see `march`)
         d[n] = dn;
         if constexpr (!heuristic) {
           (void)r, (void)c;

@@ -7,8 +7,12 @@
 /// is true, `update(cell, key)` (set the key of a queued cell, up or down, as scikit-fmm's
 /// `heap::set` does) and `top_key()`; when it is false, `lower(cell, old_key, new_key)` (keys only
 /// go down). A queue that has `reset(cells, key_step, state, done)` is given the solver's cell
-/// states and skips cells that are `done` (final) when popping. Both policies allocate only when `reset` is given more cells than
-/// ever before, so a reused workspace allocates nothing in steady state.
+/// states and skips cells that are `done` (final) when popping. A queue may also offer
+/// `cursor()` and `commit(cursor)`: a copy of its state in plain pointers and counters with the same
+/// operations, which the marching loops keep in registers and hand back when they return (the
+/// loops use the member functions of a queue without one). The policies here allocate only when
+/// `reset` is given more cells than ever before, so a reused workspace allocates nothing in steady
+/// state.
 #pragma once
 
 #include <algorithm>
@@ -28,89 +32,122 @@ FILM_BEGIN_NAMESPACE
 /// Pops cells in exact key order; with it `fast_marching` reproduces scikit-fmm to rounding
 /// (ties are frozen as a group, see fast_marching.hpp). Cost O(log n) per operation.
 class binary_heap_queue {
- public:
-  /// True: `pop` always returns a minimum key, `top_key()` is available.
-  static constexpr bool exact = true;
-
-  /// Empties the queue and makes room for cell indices `< cells`. `key_step` is unused.
-  void reset(std::size_t cells, double /*key_step*/) {
-    if (pos_.size() < cells) pos_.resize(cells);
-    if (heap_.capacity() < cells) heap_.reserve(cells);
-    heap_.clear();
-  }
-  /// True when no cell is queued.
-  [[nodiscard]] bool empty() const noexcept { return heap_.empty(); }
-  /// Number of queued cells.
-  [[nodiscard]] std::size_t size() const noexcept { return heap_.size(); }
-  /// Smallest key. @pre !empty().
-  [[nodiscard]] double top_key() const noexcept { return heap_.front().key; }
-
-  /// Queues `cell` (not already queued) with `key`. Does not allocate after `reset`.
-  void push(std::uint32_t cell, double key) noexcept {
-    FILM_ASSERT(heap_.size() < heap_.capacity(), "film::binary_heap_queue::push(): over capacity");
-    heap_.push_back({key, cell});
-    sift_up(heap_.size() - 1);
-  }
-  /// Sets the key of the queued `cell` to `key` (larger or smaller).
-  void update(std::uint32_t cell, double key) noexcept {
-    const std::size_t i = pos_[cell];
-    FILM_ASSERT(i < heap_.size() && heap_[i].cell == cell, "film::binary_heap_queue::update(): cell not queued");
-    const double old = heap_[i].key;
-    heap_[i].key = key;
-    if (key < old)
-      sift_up(i);
-    else
-      sift_down(i);
-  }
-  /// Removes a cell of minimum key and returns it; its key goes to `key`. @pre !empty().
-  std::uint32_t pop(double& key) noexcept {
-    const entry top = heap_.front();
-    key = top.key;
-    const entry last = heap_.back();
-    heap_.pop_back();
-    if (!heap_.empty()) {
-      heap_.front() = last;
-      pos_[last.cell] = 0;
-      sift_down(0);
-    }
-    return top.cell;
-  }
-
- private:
   struct entry {
     double key;
     std::uint32_t cell;
   };
-  void sift_up(std::size_t i) noexcept {
-    const entry e = heap_[i];
-    while (i > 0) {
-      const std::size_t parent = (i - 1) / 2;
-      if (!(e.key < heap_[parent].key)) break;
-      heap_[i] = heap_[parent];
-      pos_[heap_[i].cell] = static_cast<std::uint32_t>(i);
-      i = parent;
-    }
-    heap_[i] = e;
-    pos_[e.cell] = static_cast<std::uint32_t>(i);
+
+ public:
+  /// True: `pop` always returns a minimum key, `top_key()` is available.
+  static constexpr bool exact = true;
+  /// From this many queued cells on, a sift down picks the smaller child without a branch.
+  static constexpr std::size_t branchless_from = 128;
+
+  /// Empties the queue and makes room for cell indices `< cells`. `key_step` is unused.
+  /// Allocates only when `cells` exceeds every earlier call.
+  void reset(std::size_t cells, double /*key_step*/) {
+    if (pos_.size() < cells) pos_.resize(cells);
+    if (heap_.size() < cells) heap_.resize(cells);
+    size_ = 0;
   }
-  void sift_down(std::size_t i) noexcept {
-    const std::size_t n = heap_.size();
-    const entry e = heap_[i];
-    for (;;) {
-      std::size_t child = 2 * i + 1;
-      if (child >= n) break;
-      if (child + 1 < n && heap_[child + 1].key < heap_[child].key) ++child;
-      if (!(heap_[child].key < e.key)) break;
-      heap_[i] = heap_[child];
-      pos_[heap_[i].cell] = static_cast<std::uint32_t>(i);
-      i = child;
+  /// True when no cell is queued.
+  [[nodiscard]] bool empty() const noexcept { return size_ == 0; }
+  /// Number of queued cells.
+  [[nodiscard]] std::size_t size() const noexcept { return size_; }
+  /// Smallest key. @pre !empty().
+  [[nodiscard]] double top_key() const noexcept { return heap_[0].key; }
+
+  /// The heap as raw pointers and its size, for a marching loop that keeps them in registers
+  /// (`cursor()`, `commit()`): the same operations as the member functions.
+  struct heap_cursor {
+    entry* heap;
+    std::uint32_t* pos;
+    std::size_t size;
+
+    [[nodiscard]] bool empty() const noexcept { return size == 0; }
+    [[nodiscard]] double top_key() const noexcept { return heap[0].key; }
+    /// Queues `cell` (not already queued) with `key`.
+    [[gnu::always_inline]] void push(std::uint32_t cell, double key) noexcept {
+      sift_up(size++, entry{key, cell});
     }
-    heap_[i] = e;
-    pos_[e.cell] = static_cast<std::uint32_t>(i);
+    /// Sets the key of the queued `cell` to `key` (larger or smaller).
+    [[gnu::always_inline]] void update(std::uint32_t cell, double key) noexcept {
+      const std::size_t i = pos[cell];
+      FILM_ASSERT(i < size && heap[i].cell == cell, "film::binary_heap_queue::update(): cell not queued");
+      if (key < heap[i].key)
+        sift_up(i, entry{key, cell});
+      else
+        sift_down(i, entry{key, cell});
+    }
+    /// Removes a cell of minimum key and returns it; its key goes to `key`. @pre !empty().
+    [[gnu::always_inline]] std::uint32_t pop(double& key) noexcept {
+      const entry top = heap[0];
+      key = top.key;
+      --size;
+      if (size != 0) sift_down(0, heap[size]);
+      return top.cell;
+    }
+    /// Moves `e` up from the hole at `i` to its place.
+    void sift_up(std::size_t i, entry e) noexcept {
+      while (i > 0) {
+        const std::size_t parent = (i - 1) / 2;
+        if (!(e.key < heap[parent].key)) break;
+        heap[i] = heap[parent];
+        pos[heap[i].cell] = static_cast<std::uint32_t>(i);
+        i = parent;
+      }
+      heap[i] = e;
+      pos[e.cell] = static_cast<std::uint32_t>(i);
+    }
+    /// Moves `e` down from the hole at `i` to its place.
+    void sift_down(std::size_t i, entry e) noexcept {
+      for (;;) {
+        std::size_t child = 2 * i + 1;
+        if (child >= size) break;
+        if (child + 1 < size) {
+          // In a wide band which child is smaller is a coin toss: select it without a branch.
+          // In a small heap the branch is cheaper (the predictor learns it; measured in
+          // docs/fmm.md, "The exact heap's march").
+          if (size > branchless_from)
+            child += heap[child + 1].key < heap[child].key ? 1 : 0;
+          else if (heap[child + 1].key < heap[child].key)
+            ++child;
+        }
+        if (!(heap[child].key < e.key)) break;
+        heap[i] = heap[child];
+        pos[heap[i].cell] = static_cast<std::uint32_t>(i);
+        i = child;
+      }
+      heap[i] = e;
+      pos[e.cell] = static_cast<std::uint32_t>(i);
+    }
+  };
+  /// The queue's state for a marching loop; valid until the next `reset` or member call.
+  [[nodiscard]] heap_cursor cursor() noexcept { return heap_cursor{heap_.data(), pos_.data(), size_}; }
+  /// Takes back the state of a cursor obtained from `cursor()`.
+  void commit(const heap_cursor& c) noexcept { size_ = c.size; }
+
+  /// Queues `cell` (not already queued) with `key`. Does not allocate after `reset`.
+  void push(std::uint32_t cell, double key) noexcept {
+    FILM_ASSERT(size_ < heap_.size(), "film::binary_heap_queue::push(): over capacity");
+    auto r = cursor();
+    r.push(cell, key);
+    commit(r);
+  }
+  /// Sets the key of the queued `cell` to `key` (larger or smaller).
+  void update(std::uint32_t cell, double key) noexcept { cursor().update(cell, key); }
+  /// Removes a cell of minimum key and returns it; its key goes to `key`. @pre !empty().
+  std::uint32_t pop(double& key) noexcept {
+    auto r = cursor();
+    const std::uint32_t c = r.pop(key);
+    commit(r);
+    return c;
   }
 
-  std::vector<entry> heap_;
+ private:
+  std::vector<entry> heap_;  // heap_[0, size_): the heap; sized once per grid size
   std::vector<std::uint32_t> pos_;
+  std::size_t size_ = 0;
 };
 
 namespace detail {

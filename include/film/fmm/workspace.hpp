@@ -35,7 +35,9 @@ template <class Queue, int Order, bool Speed>
 struct fmm_marcher;
 template <class Queue>
 struct fmm_core;
-}
+template <class Queue, class Cursor>
+struct march_commit;
+}  // namespace detail
 
 /// Caller-owned state of `fast_marching()` for one grid size: distances (double), cell states
 /// (uint8), optional inverse squared speeds, query marks, the tie group and the queue, all over
@@ -111,6 +113,8 @@ class fmm_workspace {
   friend struct detail::fmm_marcher;
   template <class Q>
   friend struct detail::fmm_core;
+  template <class Q, class Cursor>
+  friend struct detail::march_commit;
 
   [[nodiscard]] std::size_t index(std::size_t row, std::size_t col) const noexcept {
     return (row + detail::fmm_border) * stride_ + col + detail::fmm_border;
