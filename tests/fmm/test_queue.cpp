@@ -1,11 +1,12 @@
-// The untidy queue (lazy deletion) against a plain model of its contract: a pop returns a cell of
-// the lowest occupied bucket, the one that entered that bucket last (LIFO), and the pool's
-// compaction keeps that order.
+// The queues against plain models of their contracts. The untidy queues (lazy deletion): a pop
+// returns a cell of the lowest occupied bucket, the one that entered that bucket last (LIFO), and
+// the pool's compaction keeps that order. The exact heap: a pop returns a minimum key.
 #include <film/fmm/queue.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -179,4 +180,79 @@ TEST_CASE("untidy array queue: same pop order as the model, stale entries found 
   }
   CHECK(q.compactions() > 0);  // the pool filled with stale entries and was compacted
   WARN("array queue model test: " << total_pops << " pops, " << q.compactions() << " compactions");
+}
+
+TEST_CASE("binary heap: pops a minimum key under pushes and key changes both ways, small and large heaps, members "
+          "and cursor",
+          "[fmm]") {
+  // The model is a plain key array (the minimum found by a scan). The heap's band sizes cross
+  // binary_heap_queue::branchless_from (both ways of choosing a child); keys repeat (ties) and
+  // go up as well as down (order 2 can raise a tentative value). Odd rounds drive the heap through
+  // a cursor committed now and then, as the marching loop does.
+  const auto seed = film::testing::test_seed(9127);
+  INFO("seed " << seed);
+  std::mt19937 g(static_cast<std::mt19937::result_type>(seed));
+  constexpr std::size_t cells = 3000;
+  constexpr double none = -1.0;  // model: not queued
+  film::binary_heap_queue q;
+  std::size_t large_pops = 0, small_pops = 0;
+  for (int round = 0; round < 4; ++round) {
+    q.reset(cells, 1.0);  // reuse: entries left queued from the round before
+    std::vector<double> key_of(cells, none);
+    std::vector<std::size_t> band;  // queued cells (may hold popped ones; skipped)
+    std::size_t queued = 0;
+    const std::size_t target = round < 2 ? 60 : 1500;  // band size the pushes aim at
+    auto c = q.cursor();
+    const bool through_cursor = round % 2 == 1;
+    std::uniform_int_distribution<int> coarse(0, 400);  // keys in steps of 1/8: many ties
+    std::uniform_int_distribution<std::size_t> pick(0, cells - 1);
+    for (int op = 0; op < 40000; ++op) {
+      const int kind = static_cast<int>(g() % 8);
+      if (kind < 3 && queued < target) {  // push a cell not queued
+        const std::size_t cell = pick(g);
+        if (key_of[cell] != none) continue;
+        const double key = coarse(g) / 8.0;
+        through_cursor ? c.push(static_cast<std::uint32_t>(cell), key) : q.push(static_cast<std::uint32_t>(cell), key);
+        key_of[cell] = key;
+        band.push_back(cell);
+        ++queued;
+      } else if (kind < 6 && !band.empty()) {  // change a queued cell's key, up or down
+        std::uniform_int_distribution<std::size_t> in_band(0, band.size() - 1);
+        const std::size_t bi = in_band(g);
+        const std::size_t cell = band[bi];
+        if (key_of[cell] == none) {
+          band[bi] = band.back();
+          band.pop_back();
+          continue;
+        }
+        const double key = coarse(g) / 8.0;
+        through_cursor ? c.update(static_cast<std::uint32_t>(cell), key)
+                       : q.update(static_cast<std::uint32_t>(cell), key);
+        key_of[cell] = key;
+      } else if (queued > 0) {  // pop: a minimum key, and that cell's key
+        double lowest = std::numeric_limits<double>::infinity();
+        for (double k : key_of)
+          if (k != none && k < lowest) lowest = k;
+        REQUIRE((through_cursor ? c.top_key() : q.top_key()) == lowest);
+        double key = -2.0;
+        const std::uint32_t got = through_cursor ? c.pop(key) : q.pop(key);
+        REQUIRE(key == lowest);
+        REQUIRE(key_of[got] == lowest);
+        key_of[got] = none;
+        (queued > film::binary_heap_queue::branchless_from ? large_pops : small_pops) += 1;
+        --queued;
+      }
+      if (through_cursor && op % 97 == 0) {  // hand the state back and take a fresh cursor
+        q.commit(c);
+        REQUIRE(q.size() == queued);
+        c = q.cursor();
+      }
+      REQUIRE((through_cursor ? c.size : q.size()) == queued);
+    }
+    if (through_cursor) q.commit(c);
+    REQUIRE(q.size() == queued);
+    REQUIRE(q.empty() == (queued == 0));
+  }
+  CHECK(small_pops > 1000);
+  CHECK(large_pops > 1000);
 }
