@@ -119,9 +119,9 @@ int main(int argc, char** argv) {
   app.add_option("--cap", opt.max_distance, "distance cap (scikit-fmm's narrow)");
   app.add_option("--repeat", repeat, "solve R times and print the median time")->check(CLI::PositiveNumber);
   app.add_option("--queue", queue,
-                 "heap (exact, scikit-fmm order), untidy (O(1) buckets) or linked (the untidy queue with linked "
-                 "entries, same pop order)")
-      ->check(CLI::IsMember({"heap", "untidy", "linked"}));
+                 "heap (exact, scikit-fmm order; a 4-ary heap), binary-heap (exact, the binary heap: same values), "
+                 "untidy (O(1) buckets) or linked (the untidy queue with linked entries, same pop order)")
+      ->check(CLI::IsMember({"heap", "binary-heap", "untidy", "linked"}));
   app.add_option("--buckets", buckets, "buckets per key step of the untidy queue (8, 16, 32, 64 = the default)")
       ->check(CLI::IsMember({8, 16, 32, 64}));
   app.add_flag("--heuristic", opt.heuristic, "FMM*: order by value + weighted straight-line bound to the queries");
@@ -177,7 +177,8 @@ int main(int argc, char** argv) {
       queries = load_cells(query_path);
       pb.queries = queries;
     }
-    if (queue == "heap") return run<film::binary_heap_queue>(pb, opt, rows, cols, repeat, out_path, no_field);
+    if (queue == "heap") return run<film::heap_queue>(pb, opt, rows, cols, repeat, out_path, no_field);
+    if (queue == "binary-heap") return run<film::binary_heap_queue>(pb, opt, rows, cols, repeat, out_path, no_field);
     if (queue == "linked") return run<film::untidy_linked_queue>(pb, opt, rows, cols, repeat, out_path, no_field);
     switch (buckets) {  // buckets per key step of the untidy queue (measurements; the library's default is 64)
       case 8: return run<film::basic_untidy_array_queue<8>>(pb, opt, rows, cols, repeat, out_path, no_field);

@@ -191,8 +191,10 @@ void window_sizes(benchmark::internal::Benchmark* b) {
 
 }  // namespace
 
+BENCHMARK_TEMPLATE(bm_full, film::heap_queue)->Apply(sizes);
 BENCHMARK_TEMPLATE(bm_full, film::binary_heap_queue)->Apply(sizes);
 BENCHMARK_TEMPLATE(bm_full, film::untidy_queue)->Apply(sizes);
+BENCHMARK_TEMPLATE(bm_window, film::heap_queue)->Apply(window_sizes);
 BENCHMARK_TEMPLATE(bm_window, film::binary_heap_queue)->Apply(window_sizes);
 BENCHMARK_TEMPLATE(bm_window, film::untidy_queue)->Apply(window_sizes);
 BENCHMARK(bm_replan)

@@ -70,7 +70,8 @@ std::vector<std::pair<int, int>> pairs(const std::vector<film::cell>& cs) {
 
 }  // namespace
 
-TEST_CASE("fast_marching: exact heap equals the slow reference on random grids", "[fmm]") {
+TEMPLATE_TEST_CASE("fast_marching: exact heap equals the slow reference on random grids", "[fmm]", film::heap_queue,
+                   film::binary_heap_queue) {
   const auto seed = film::testing::test_seed(20261214);
   INFO("seed " << seed);
   std::mt19937 g(static_cast<std::mt19937::result_type>(seed));
@@ -85,7 +86,7 @@ TEST_CASE("fast_marching: exact heap equals the slow reference on random grids",
       opt.order = order;
       opt.dx = trial % 3 == 0 ? 0.05 : 1.0;
       const auto expect = ref.solve(rows, cols, gr.free, pairs(gr.sources), order, opt.dx);
-      const auto got = solve<film::binary_heap_queue>(gr, opt);
+      const auto got = solve<TestType>(gr, opt);
       for (std::size_t i = 0; i < got.size(); ++i) {
         if (std::isinf(expect[i])) {
           REQUIRE(std::isinf(got[i]));
@@ -95,6 +96,62 @@ TEST_CASE("fast_marching: exact heap equals the slow reference on random grids",
       }
     }
   }
+}
+
+TEST_CASE("fast_marching: the 4-ary and the binary heap give bit-identical fields and counts in every mode", "[fmm]") {
+  // Their pops differ among equal keys, which the march freezes as one group, so no value may
+  // differ: full fields, phi fronts, speed fields, early exits (plain and at the queries' level),
+  // FMM*, caps, scikit-fmm's rule and the textbook one.
+  const auto seed = film::testing::test_seed(4404);
+  INFO("seed " << seed);
+  std::mt19937 g(static_cast<std::mt19937::result_type>(seed));
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::size_t compared = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int rows = 20 + trial % 23, cols = 18 + (trial * 5) % 29;
+    const grid gr = random_grid(g, rows, cols, (trial % 4) * 0.12, 1 + trial % 5);
+    const auto n = static_cast<std::size_t>(rows * cols);
+    std::vector<double> speed(n), phi(n);
+    for (std::size_t i = 0; i < n; ++i) speed[i] = gr.free[i] != 0 ? 0.3 + u(g) : 0.0;
+    const double pr = rows * u(g), pc = cols * u(g), radius = 2.0 + 4.0 * u(g);
+    for (int r = 0; r < rows; ++r)
+      for (int c = 0; c < cols; ++c) phi[static_cast<std::size_t>(r * cols + c)] = std::hypot(r - pr, c - pc) - radius;
+    std::vector<film::cell> queries;
+    std::uniform_int_distribution<int> rr(0, rows - 1), cc(0, cols - 1);
+    for (int k = 0; k < 1 + trial % 3; ++k) queries.push_back({rr(g), cc(g)});
+    for (int mode = 0; mode < 7; ++mode) {
+      for (int order : {1, 2}) {
+        INFO("trial " << trial << " mode " << mode << " order " << order);
+        film::fmm_options opt;
+        opt.order = order;
+        opt.skfmm_rule = trial % 2 == 0;
+        film::fmm_problem pb;
+        pb.traversable = film::make_view(gr.free.data(), rows, cols);
+        pb.sources = gr.sources;
+        if (mode == 1) {
+          pb.sources = {};
+          pb.phi = film::make_view(static_cast<const double*>(phi.data()), rows, cols);
+        }
+        if (mode == 2) pb.speed = film::make_view(static_cast<const double*>(speed.data()), rows, cols);
+        if (mode >= 3 && mode <= 5) pb.queries = queries;
+        if (mode == 4) opt.complete_query_level = true;
+        if (mode == 5) opt.heuristic = true;
+        if (mode == 6) opt.max_distance = 0.3 * (rows + cols);
+        film::fmm_workspace<film::heap_queue> w4(static_cast<std::size_t>(rows), static_cast<std::size_t>(cols));
+        film::fmm_workspace<film::binary_heap_queue> w2(static_cast<std::size_t>(rows), static_cast<std::size_t>(cols));
+        std::vector<double> a(n), b(n);
+        const auto ra = film::fast_marching(pb, opt, w4, film::make_view(a.data(), rows, cols));
+        const auto rb = film::fast_marching(pb, opt, w2, film::make_view(b.data(), rows, cols));
+        REQUIRE(ra.status == rb.status);
+        REQUIRE(ra.frozen == rb.frozen);
+        REQUIRE(ra.unreached == rb.unreached);
+        REQUIRE(ra.max_value == rb.max_value);
+        for (std::size_t i = 0; i < n; ++i) REQUIRE(std::bit_cast<std::uint64_t>(a[i]) == std::bit_cast<std::uint64_t>(b[i]));
+        ++compared;
+      }
+    }
+  }
+  REQUIRE(compared == 40 * 7 * 2);
 }
 
 TEST_CASE("fast_marching: untidy queue reaches the same cells, with a small ordering error", "[fmm]") {
@@ -382,7 +439,7 @@ TEST_CASE("fast_marching: untidy early exit and cap stop the full untidy march, 
 }
 
 TEMPLATE_TEST_CASE("fast_marching: complete_query_level freezes exactly the cells up to the queries' level", "[fmm]",
-                   film::binary_heap_queue, film::untidy_queue, film::untidy_linked_queue) {
+                   film::heap_queue, film::binary_heap_queue, film::untidy_queue, film::untidy_linked_queue) {
   // With one query cell q, the solve must freeze every cell whose full-solve value is not above
   // u(q), with that value (bit for bit: the march is the full one's prefix), and nothing above
   // u(q) beyond one bucket of the untidy queues (their pops are ordered by bucket only).
@@ -455,7 +512,7 @@ TEMPLATE_TEST_CASE("fast_marching: complete_query_level freezes exactly the cell
 }
 
 TEMPLATE_TEST_CASE("fast_marching: counts add up for full, early-exit, capped and unblocked solves", "[fmm]",
-                   film::binary_heap_queue, film::untidy_queue) {
+                   film::heap_queue, film::binary_heap_queue, film::untidy_queue) {
   // frozen / unreached / blocked are computed without a final pass over the grid; check them
   // against the output field: frozen = finite cells, blocked = mask zeros minus unblocked sources.
   const auto seed = film::testing::test_seed(5);

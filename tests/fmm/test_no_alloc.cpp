@@ -36,8 +36,8 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
-TEMPLATE_TEST_CASE("fast_marching: a reused workspace allocates nothing", "[fmm][alloc]", film::binary_heap_queue,
-                   film::untidy_queue, film::untidy_linked_queue) {
+TEMPLATE_TEST_CASE("fast_marching: a reused workspace allocates nothing", "[fmm][alloc]", film::heap_queue,
+                   film::binary_heap_queue, film::untidy_queue, film::untidy_linked_queue) {
   const std::size_t n = 120;
   std::vector<unsigned char> mask(n * n, 1);
   for (std::size_t r = 10; r < 100; ++r) mask[r * n + 60] = 0;

@@ -182,11 +182,11 @@ TEST_CASE("untidy array queue: same pop order as the model, stale entries found 
   WARN("array queue model test: " << total_pops << " pops, " << q.compactions() << " compactions");
 }
 
-TEST_CASE("binary heap: pops a minimum key under pushes and key changes both ways, small and large heaps, members "
-          "and cursor",
-          "[fmm]") {
-  // The model is a plain key array (the minimum found by a scan). The heap's band sizes cross
-  // binary_heap_queue::branchless_from (both ways of choosing a child); keys repeat (ties) and
+TEMPLATE_TEST_CASE("exact heaps: pop a minimum key under pushes and key changes both ways, small and large heaps, "
+                   "members and cursor",
+                   "[fmm]", film::heap_queue, film::binary_heap_queue) {
+  // The model is a plain key array (the minimum found by a scan). The band sizes cross the binary
+  // heap's branchless_from (both ways of choosing a child); keys repeat (ties) and
   // go up as well as down (order 2 can raise a tentative value). Odd rounds drive the heap through
   // a cursor committed now and then, as the marching loop does.
   const auto seed = film::testing::test_seed(9127);
@@ -194,7 +194,7 @@ TEST_CASE("binary heap: pops a minimum key under pushes and key changes both way
   std::mt19937 g(static_cast<std::mt19937::result_type>(seed));
   constexpr std::size_t cells = 3000;
   constexpr double none = -1.0;  // model: not queued
-  film::binary_heap_queue q;
+  TestType q;
   std::size_t large_pops = 0, small_pops = 0;
   for (int round = 0; round < 4; ++round) {
     q.reset(cells, 1.0);  // reuse: entries left queued from the round before
@@ -239,7 +239,7 @@ TEST_CASE("binary heap: pops a minimum key under pushes and key changes both way
         REQUIRE(key == lowest);
         REQUIRE(key_of[got] == lowest);
         key_of[got] = none;
-        (queued > film::binary_heap_queue::branchless_from ? large_pops : small_pops) += 1;
+        (queued > 128 ? large_pops : small_pops) += 1;
         --queued;
       }
       if (through_cursor && op % 97 == 0) {  // hand the state back and take a fresh cursor

@@ -4,8 +4,8 @@
 /// upwind schemes, obstacle mask, optional speed field, early exit and a distance cap.
 ///
 /// FILM calls scikit-fmm's `skfmm.distance` (order 2) on its 242² traversable map at every
-/// decision (FILM_SPEC §2.5). With the exact queue (`binary_heap_queue`) this solver reproduces
-/// scikit-fmm's scheme (the quadratic update, its order-2 fallback, the "jump" update of the cell
+/// decision (FILM_SPEC §2.5). With an exact queue (`heap_queue`, `binary_heap_queue`) this solver
+/// reproduces scikit-fmm's scheme (the quadratic update, its order-2 fallback, the "jump" update of the cell
 /// two steps away, the freezing of equal keys as one group, the `narrow` cap), so its values
 /// agree with scikit-fmm to rounding; tests/fmm/skfmm_oracle.py checks this on real floor plans.
 #pragma once
@@ -973,7 +973,8 @@ static std::pair<std::size_t, std::size_t> frozen_rows(const fmm_workspace<Queue
 /// (rounding lets an update give a cell a value an ulp below a group that froze before it).
 static fmm_result resume(const fmm_problem& problem, const fmm_options& options, fmm_workspace<Queue>& ws,
                          strided_view<double, 2> out) {
-  static_assert(Queue::exact, "film::fast_marching_resume() needs the exact queue (binary_heap_queue)");
+  static_assert(Queue::exact,
+                "film::fast_marching_resume() needs an exact queue (heap_queue, binary_heap_queue)");
   check(problem, options, ws, out);
   const auto& last = ws.last_;
   if (!last.resumable || problem.traversable.data == nullptr || problem.traversable.strides[1] != 1 ||
@@ -1169,7 +1170,7 @@ static std::optional<fmm_result> resume_march(const fmm_problem& problem, const 
 /// @throws std::invalid_argument for order not 1 or 2, dx or max_distance not finite/positive,
 ///   an empty workspace, a view whose shape is not H×W, a source or query cell off the grid, a
 ///   NaN, negative or infinite speed, a NaN phi, or `heuristic` without queries.
-/// Complexity: O(N log N) with `binary_heap_queue`, O(N) with `untidy_queue`; allocates nothing
+/// Complexity: O(N log N) with the exact heaps, O(N) with `untidy_queue`; allocates nothing
 /// after the first solve on a workspace of this size. Not thread-safe on one workspace.
 template <class Queue>
 fmm_result fast_marching(const fmm_problem& problem, const fmm_options& options, fmm_workspace<Queue>& ws,
@@ -1186,7 +1187,8 @@ fmm_result fast_marching(const fmm_problem& problem, const fmm_options& options,
 /// when the workspace holds no such solve (other sources or options, no source, a phi, speed or
 /// heuristic solve, an empty or not row-contiguous mask, a change next to a source);
 /// `fmm_result::kept` counts the values kept (0 after a full solve).
-/// Exact queue only (`binary_heap_queue`: a compile-time error otherwise). docs/fmm.md, "Resuming a solve".
+/// Exact queues only (`heap_queue`, `binary_heap_queue`: a compile-time error otherwise).
+/// docs/fmm.md, "Resuming a solve".
 /// @throws std::invalid_argument as fast_marching().
 /// Complexity: passes over the rows the last solve froze (changed cells, kept cells, band), the
 /// vectorised mask pass over the others, and the march of the cells not kept; allocates nothing

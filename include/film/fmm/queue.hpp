@@ -27,11 +27,18 @@
 
 FILM_BEGIN_NAMESPACE
 
-/// Exact binary min-heap with back pointers (decrease- and increase-key in O(log n)).
+/// Exact `Arity`-ary min-heap with back pointers (decrease- and increase-key in O(log n)).
 ///
 /// Pops cells in exact key order; with it `fast_marching` reproduces scikit-fmm to rounding
-/// (ties are frozen as a group, see fast_marching.hpp). Cost O(log n) per operation.
-class binary_heap_queue {
+/// (ties are frozen as a group, see fast_marching.hpp, so the heap's shape does not change any
+/// value). Cost O(log n) per operation. `heap_queue` (4-ary, the solver's default) and
+/// `binary_heap_queue` give the same values bit for bit; the 4-ary heap is 15–25 % faster on full
+/// fields and up to 20 % slower on early exits that keep a band of a few dozen cells (docs/fmm.md,
+/// "The exact heap's march").
+template <std::size_t Arity>
+class basic_heap_queue {
+  static_assert(Arity >= 2, "film::basic_heap_queue: Arity must be >= 2");
+
   struct entry {
     double key;
     std::uint32_t cell;
@@ -40,8 +47,11 @@ class binary_heap_queue {
  public:
   /// True: `pop` always returns a minimum key, `top_key()` is available.
   static constexpr bool exact = true;
-  /// From this many queued cells on, a sift down picks the smaller child without a branch.
-  static constexpr std::size_t branchless_from = 128;
+  /// Children per node.
+  static constexpr std::size_t arity = Arity;
+  /// From this many queued cells on, a sift down picks the smallest child without a branch (a
+  /// heap of arity 3 or more always does).
+  static constexpr std::size_t branchless_from = Arity == 2 ? 128 : 0;
 
   /// Empties the queue and makes room for cell indices `< cells`. `key_step` is unused.
   /// Allocates only when `cells` exceeds every earlier call.
@@ -73,7 +83,7 @@ class binary_heap_queue {
     /// Sets the key of the queued `cell` to `key` (larger or smaller).
     [[gnu::always_inline]] void update(std::uint32_t cell, double key) noexcept {
       const std::size_t i = pos[cell];
-      FILM_ASSERT(i < size && heap[i].cell == cell, "film::binary_heap_queue::update(): cell not queued");
+      FILM_ASSERT(i < size && heap[i].cell == cell, "film::basic_heap_queue::update(): cell not queued");
       if (key < heap[i].key)
         sift_up(i, entry{key, cell});
       else
@@ -90,7 +100,7 @@ class binary_heap_queue {
     /// Moves `e` up from the hole at `i` to its place.
     void sift_up(std::size_t i, entry e) noexcept {
       while (i > 0) {
-        const std::size_t parent = (i - 1) / 2;
+        const std::size_t parent = (i - 1) / Arity;
         if (!(e.key < heap[parent].key)) break;
         heap[i] = heap[parent];
         pos[heap[i].cell] = static_cast<std::uint32_t>(i);
@@ -102,21 +112,31 @@ class binary_heap_queue {
     /// Moves `e` down from the hole at `i` to its place.
     void sift_down(std::size_t i, entry e) noexcept {
       for (;;) {
-        std::size_t child = 2 * i + 1;
-        if (child >= size) break;
-        if (child + 1 < size) {
-          // In a wide band which child is smaller is a coin toss: select it without a branch.
-          // In a small heap the branch is cheaper (the predictor learns it; measured in
-          // docs/fmm.md, "The exact heap's march").
-          if (size > branchless_from)
-            child += heap[child + 1].key < heap[child].key ? 1 : 0;
-          else if (heap[child + 1].key < heap[child].key)
-            ++child;
+        std::size_t best = Arity * i + 1;  // the first child; the first of equal keys wins
+        if (best >= size) break;
+        if constexpr (Arity == 2) {
+          if (best + 1 < size) {
+            // In a wide band which child is smaller is a coin toss: no branch on it there. In a
+            // small heap the branch is cheaper (the predictor learns it; docs/fmm.md).
+            if (size > branchless_from)
+              best += heap[best + 1].key < heap[best].key ? 1 : 0;
+            else if (heap[best + 1].key < heap[best].key)
+              ++best;
+          }
+        } else {
+          const std::size_t end = best + Arity < size ? best + Arity : size;
+          double best_key = heap[best].key;
+          for (std::size_t j = best + 1; j < end; ++j) {  // no branch on which child is smallest
+            const double k = heap[j].key;
+            const bool lower = k < best_key;
+            best = lower ? j : best;
+            best_key = lower ? k : best_key;
+          }
         }
-        if (!(heap[child].key < e.key)) break;
-        heap[i] = heap[child];
+        if (!(heap[best].key < e.key)) break;
+        heap[i] = heap[best];
         pos[heap[i].cell] = static_cast<std::uint32_t>(i);
-        i = child;
+        i = best;
       }
       heap[i] = e;
       pos[e.cell] = static_cast<std::uint32_t>(i);
@@ -129,7 +149,7 @@ class binary_heap_queue {
 
   /// Queues `cell` (not already queued) with `key`. Does not allocate after `reset`.
   void push(std::uint32_t cell, double key) noexcept {
-    FILM_ASSERT(size_ < heap_.size(), "film::binary_heap_queue::push(): over capacity");
+    FILM_ASSERT(size_ < heap_.size(), "film::basic_heap_queue::push(): over capacity");
     auto r = cursor();
     r.push(cell, key);
     commit(r);
@@ -149,6 +169,11 @@ class binary_heap_queue {
   std::vector<std::uint32_t> pos_;
   std::size_t size_ = 0;
 };
+
+/// The solver's default exact queue: a 4-ary heap.
+using heap_queue = basic_heap_queue<4>;
+/// The exact binary heap (scikit-fmm's own structure; same values as `heap_queue`).
+using binary_heap_queue = basic_heap_queue<2>;
 
 namespace detail {
 /// `push`, `lower` and `pop` as member functions of a queue with a register cursor

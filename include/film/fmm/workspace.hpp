@@ -46,9 +46,10 @@ struct march_commit;
 /// Construct once per map size and pass to every solve: a solve allocates nothing unless the
 /// workspace is resized to a larger grid. After a solve, `value()` reads the result in O(1).
 /// Not thread-safe: one workspace per concurrent solve.
-/// @tparam Queue narrow-band queue policy: `binary_heap_queue` (exact, the default) or
-///   `untidy_queue` (O(1), approximate ordering), see film/fmm/queue.hpp.
-template <class Queue = binary_heap_queue>
+/// @tparam Queue narrow-band queue policy: `heap_queue` (exact, 4-ary, the default),
+///   `binary_heap_queue` (exact) or `untidy_queue` (O(1), approximate ordering), see
+///   film/fmm/queue.hpp.
+template <class Queue = heap_queue>
 class fmm_workspace {
  public:
   /// An empty workspace; call `resize()` (or let `fast_marching()` reject it) before use.

@@ -57,7 +57,7 @@ struct nav_decision {
 /// FILM's navigation planner (FILM_SPEC §2). Sized once for an H×W map; allocates nothing per
 /// decision after the first. Not thread-safe (one per agent).
 /// @tparam Queue FMM queue policy; the exact heap (default) reproduces scikit-fmm as FILM calls it.
-template <class Queue = binary_heap_queue>
+template <class Queue = heap_queue>
 class navigator {
  public:
   /// @param rows map rows (FILM: 240). @param cols map columns (FILM: 240). @param cfg validated configuration.
