@@ -5,9 +5,10 @@
 ///
 /// FILM calls scikit-fmm's `skfmm.distance` (order 2) on its 242² traversable map at every
 /// decision (FILM_SPEC §2.5). With an exact queue (`heap_queue`, `binary_heap_queue`) this solver
-/// reproduces scikit-fmm's scheme (the quadratic update, its order-2 fallback, the "jump" update of the cell
-/// two steps away, the freezing of equal keys as one group, the `narrow` cap), so its values
-/// agree with scikit-fmm to rounding; tests/fmm/skfmm_oracle.py checks this on real floor plans.
+/// reproduces scikit-fmm's scheme (the quadratic update, its order-2 fallback, the "jump" update of
+/// the cell two steps away, the freezing of equal keys as one group, the `narrow` cap), so its
+/// values agree with scikit-fmm to rounding; tests/fmm/skfmm_oracle.py checks this on real floor
+/// plans.
 #pragma once
 
 #include <algorithm>

@@ -32,8 +32,8 @@ FILM_BEGIN_NAMESPACE
 /// Pops cells in exact key order; with it `fast_marching` reproduces scikit-fmm to rounding
 /// (ties are frozen as a group, see fast_marching.hpp, so the heap's shape does not change any
 /// value). Cost O(log n) per operation. `heap_queue` (4-ary, the solver's default) and
-/// `binary_heap_queue` give the same values bit for bit; the 4-ary heap is 15–25 % faster on full
-/// fields and up to 20 % slower on early exits that keep a band of a few dozen cells (docs/fmm.md,
+/// `binary_heap_queue` give the same values bit for bit; the 4-ary heap is 14–23 % faster on full
+/// fields and up to 22 % slower on early exits that keep a band of a few dozen cells (docs/fmm.md,
 /// "The exact heap's march").
 template <std::size_t Arity>
 class basic_heap_queue {
