@@ -819,3 +819,41 @@ TEST_CASE("fast_marching_resume: another source set or other options solve afres
   opt.dx = 0.0;
   REQUIRE_THROWS_AS(film::fast_marching_resume(pb, opt, ws), std::invalid_argument);
 }
+
+namespace {
+// A queue policy with only the documented member functions (no cursor()): the march must drive
+// it through them (detail::member_cursor) and give the heap's values.
+struct members_only_heap {
+  static constexpr bool exact = true;
+  film::heap_queue q;
+  void reset(std::size_t cells, double key_step) { q.reset(cells, key_step); }
+  [[nodiscard]] bool empty() const noexcept { return q.empty(); }
+  [[nodiscard]] double top_key() const noexcept { return q.top_key(); }
+  void push(std::uint32_t cell, double key) noexcept { q.push(cell, key); }
+  void update(std::uint32_t cell, double key) noexcept { q.update(cell, key); }
+  std::uint32_t pop(double& key) noexcept { return q.pop(key); }
+};
+template <class Q>
+constexpr bool has_cursor = requires(Q& q) { q.cursor(); };
+static_assert(!has_cursor<members_only_heap> && has_cursor<film::heap_queue>);
+}  // namespace
+
+TEST_CASE("fast_marching: a queue policy without a cursor works through its member functions", "[fmm]") {
+  const auto seed = film::testing::test_seed(77);
+  INFO("seed " << seed);
+  std::mt19937 g(static_cast<std::mt19937::result_type>(seed));
+  for (int trial = 0; trial < 12; ++trial) {
+    const grid gr = random_grid(g, 25 + trial, 30, (trial % 3) * 0.15, 1 + trial % 4);
+    for (int order : {1, 2}) {
+      film::fmm_options opt;
+      opt.order = order;
+      film::fmm_result ra, rb;
+      const auto a = solve<film::heap_queue>(gr, opt, &ra);
+      const auto b = solve<members_only_heap>(gr, opt, &rb);
+      REQUIRE(ra.frozen == rb.frozen);
+      REQUIRE(ra.status == rb.status);
+      for (std::size_t i = 0; i < a.size(); ++i)
+        REQUIRE(std::bit_cast<std::uint64_t>(a[i]) == std::bit_cast<std::uint64_t>(b[i]));
+    }
+  }
+}
