@@ -34,7 +34,7 @@ FILM_BEGIN_NAMESPACE
 /// value). Cost O(log n) per operation. `heap_queue` (4-ary, the solver's default) and
 /// `binary_heap_queue` give the same values bit for bit; the 4-ary heap is 14–23 % faster on full
 /// fields and up to 22 % slower on early exits that keep a band of a few dozen cells (docs/fmm.md,
-/// "The exact heap's march").
+/// "The exact heaps").
 template <std::size_t Arity>
 class basic_heap_queue {
   static_assert(Arity >= 2, "film::basic_heap_queue: Arity must be >= 2");
