@@ -17,6 +17,9 @@ void bm_generate(benchmark::State& state) {
   opt.size = state.range(1) == 0 ? film::sim::room_size::small : film::sim::room_size::large;
   opt.task = opt.room == film::sim::room_type::kitchen ? film::task_type::pick_heat_then_place_in_recep
                                                          : film::task_type::pick_and_place_simple;
+  // verify:1 (the default) replays each candidate's oracle plan in the simulator; verify:0 times
+  // the layout, task and plan alone.
+  opt.verify_with_simulator = state.range(2) != 0;
   std::uint64_t seed = 1;
   for (auto _ : state) {
     auto ep = film::sim::generate_episode(seed++, opt);
@@ -24,7 +27,10 @@ void bm_generate(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(bm_generate)->ArgsProduct({{0, 1, 2, 3}, {0, 1}})->ArgNames({"room", "large"})->Unit(benchmark::kMillisecond);
+BENCHMARK(bm_generate)
+    ->ArgsProduct({{0, 1, 2, 3}, {0, 1}, {1, 0}})
+    ->ArgNames({"room", "large", "verify"})
+    ->Unit(benchmark::kMillisecond);
 
 void bm_import(benchmark::State& state) {
   const char* root = std::getenv("FILM_ALFRED_DATA");
