@@ -15,7 +15,7 @@ namespace {
 
 namespace ref = film::testing::reference;
 
-/// A room-like mask: about 8 % of the cells on, in short wall segments and blobs.
+/// A room-like mask: about 4 % of the cells on (4.1 % at 240² and 960²), in short wall segments.
 ref::mask make_mask(std::size_t n) {
   ref::mask m(n, n);
   std::mt19937_64 g(7);
