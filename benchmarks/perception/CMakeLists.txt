@@ -1,0 +1,1 @@
+film_add_benchmark(film_bench_perception SOURCES bench_perception.cpp)
