@@ -47,15 +47,12 @@ def median_time(fn, repeat):
     return float(np.median(ts)) * 1e3
 
 
-PROCESSES = 3  # --processes
-
-
-def film(exe, tmp, args, repeat, frozen=False):
-    # The fastest of PROCESSES processes' medians: on these machines one process's timings sit in
+def film(exe, tmp, args, repeat, processes, frozen=False):
+    # The fastest of `processes` processes' medians: on these machines one process's timings sit in
     # one of two modes up to ~40 % apart (the workspace's physical pages, docs/fmm.md), so a single
     # process can mislead.
     best, n = None, 0
-    for _ in range(PROCESSES):
+    for _ in range(max(1, processes)):
         r = subprocess.run([exe, *args, "--repeat", str(repeat)], capture_output=True, text=True, cwd=tmp)
         if r.returncode != 0:
             raise RuntimeError(r.stderr)
@@ -83,8 +80,6 @@ def main():
     ap.add_argument("--processes", type=int, default=3,
                     help="film_fmm processes per timing; the fastest process's median is reported")
     a = ap.parse_args()
-    global PROCESSES
-    PROCESSES = max(1, a.processes)
     a.film_fmm = os.path.abspath(a.film_fmm)
     sizes = [int(s) for s in a.sizes.split(",")]
     grids = [(f"room{n}", *fmm_grids.film_room(n, 1)) for n in sizes]
@@ -122,13 +117,13 @@ def main():
                 np.save(os.path.join(tmp, "a.npy"), agent)
                 base = ["--mask", "m.npy", "--sources", "s.npy", "--order", str(order), "--unblock-sources"]
                 frep = max(3, rep * 4)
-                t_heap = film(a.film_fmm, tmp, base, frep)
-                t_unt = film(a.film_fmm, tmp, base + ["--queue", "untidy", "--textbook"], frep)
+                t_heap = film(a.film_fmm, tmp, base, frep, a.processes)
+                t_unt = film(a.film_fmm, tmp, base + ["--queue", "untidy", "--textbook"], frep, a.processes)
                 exit_args = base + ["--queue", "untidy", "--textbook", "--query", "q.npy", "--no-field"]
-                t_exit, n_exit = film(a.film_fmm, tmp, exit_args, frep * 5, frozen=True)
-                t_star = film(a.film_fmm, tmp, exit_args + ["--heuristic"], frep * 5)
+                t_exit, n_exit = film(a.film_fmm, tmp, exit_args, frep * 5, a.processes, frozen=True)
+                t_star = film(a.film_fmm, tmp, exit_args + ["--heuristic"], frep * 5, a.processes)
                 level_args = base + ["--queue", "untidy", "--textbook", "--query", "a.npy", "--query-level", "--no-field"]
-                t_lev, n_lev = film(a.film_fmm, tmp, level_args, frep * 5, frozen=True)
+                t_lev, n_lev = film(a.film_fmm, tmp, level_args, frep * 5, a.processes, frozen=True)
                 reached = int(np.isfinite(d).sum())
                 row = (name, order, reached, f"{t_sk:.2f}", f"{t_skf:.2f}", f"{t_heap:.3f}", f"{t_unt:.3f}",
                        f"{t_exit:.3f}", f"{t_star:.3f}", f"{t_lev:.3f}", f"{t_sk / t_heap:.1f}",
