@@ -601,6 +601,21 @@ std::pair<rule_run, rule_run> successes_on_and_off(const std::vector<std::filesy
     return std::pair{std::size_t{success ? 1u : 0u}, task};
   });
 }
+
+// Successful film+ episodes (goal_env) of `episodes` of `split`, run as film_eval ran them, with a
+// rule on and off: `edit(config, on)` switches it (eval_episodes_on_and_off()).
+template <class Edit>
+eval_on_off eval_successes_on_and_off(const std::filesystem::path& alfred, std::string_view split,
+                                      const std::vector<eval_episode>& episodes, Edit&& edit) {
+  return eval_episodes_on_and_off(alfred, split, episodes, [&](const auto& traj, std::uint64_t seed,
+                                                               const world_options& world, bool on) {
+    bool success = false;
+    (void)run_film_plus(
+        traj, alfred, seed, [&](film::agent_config& c) { edit(c, on); },
+        [&](film::sim::simulator& sim) { return goal_env{sim, success}; }, world);
+    return std::size_t{success ? 1u : 0u};
+  });
+}
 }  // namespace
 
 TEST_CASE("agent episodes: a move known to be blocked stays blocked on the relaxed map (relaxed_keeps_blocked_moves)",
@@ -616,16 +631,33 @@ TEST_CASE("agent episodes: a move known to be blocked stays blocked on the relax
       {"pick_and_place_with_movable_recep-ButterKnife-Cup-DiningTable-23/trial_T20190908_233553_192059", 1, 254},
       {"pick_and_place_with_movable_recep-Spoon-Plate-DiningTable-15/trial_T20190907_112652_334388", 1, 326},
       {"pick_cool_then_place_in_recep-Egg-None-Microwave-20/trial_T20190908_051942_388647", 0, 505}};
-  const eval_on_off r = eval_episodes_on_and_off(*alfred, "valid_seen", episodes, [&](const auto& traj, std::uint64_t seed,
-                                                                                      const world_options& world, bool on) {
-    bool success = false;
-    (void)run_film_plus(
-        traj, *alfred, seed, [&](film::agent_config& c) { c.planning.relaxed_keeps_blocked_moves = on; },
-        [&](film::sim::simulator& sim) { return goal_env{sim, success}; }, world);
-    return std::size_t{success ? 1u : 0u};
+  const eval_on_off r = eval_successes_on_and_off(*alfred, "valid_seen", episodes, [](film::agent_config& c, bool on) {
+    // As traced (twenty-second session): without the twenty-fifth session's early fallbacks, whose
+    // relaxed map or square goal reach 326's plate and 505's microwave another way.
+    c.planning.early_fallback_degree = 0;
+    c.planning.relaxed_keeps_blocked_moves = on;
   });
   INFO("successful episodes of 3:" << r.tasks);
   CHECK(r.with == 3);
+  CHECK(r.without == 0);
+}
+
+TEST_CASE("agent episodes: a found object is approached on the relaxed map or the square goal before the cross grows "
+          "past 1.5 m (early_fallback_degree)",
+          "[agent][e2e][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  // valid_seen 66 (a pillow under a floor lamp) and 349 (a watch in a bowl onto a side table), gt
+  // perception, film_eval's seeds (twenty-fifth session): the cross reached the lamp only at degree
+  // 48, so the agent stopped 2.4 m from it, beyond the visibility distance, until the step limit.
+  const std::vector<eval_episode> episodes{
+      {"look_at_obj_in_light-Pillow-None-FloorLamp-223/trial_T20190906_201007_149137", 3, 66},
+      {"pick_and_place_with_movable_recep-Watch-Bowl-SideTable-326/trial_T20190907_183137_838565", 1, 349}};
+  const eval_on_off r = eval_successes_on_and_off(*alfred, "valid_seen", episodes, [](film::agent_config& c, bool on) {
+    c.planning.early_fallback_degree = on ? film::presets::film_plus_early_fallback_degree : 0;
+  });
+  INFO("successful episodes of 2:" << r.tasks);
+  CHECK(r.with == 2);
   CHECK(r.without == 0);
 }
 
@@ -784,9 +816,12 @@ TEST_CASE("agent episodes: a target whose region was deleted too far away is app
   const auto [with, without] = successes_on_and_off(trajs, *alfred, base, [](film::agent_config& c, bool on) {
     // As traced (twelfth session): FILM's map, without the eighteenth session's two rules for the
     // same failures, which solve all four without this one too (and so does the 16 m map).
+    // Nor the twenty-fifth session's early fallbacks, which let the planner approach these targets
+    // without the large dilation (three of the four succeed without this rule then).
     use_films_map(c);
     c.readmit_deleted_when_visible = false;
     c.automaton.approach_seen_target_moves = 0;
+    c.planning.early_fallback_degree = 0;
     if (!on) c.readmit_deleted_after_m = 0.0;
   });
   INFO("successful episodes of 4: with the rule " << with.count << with.tasks << "; without " << without.count

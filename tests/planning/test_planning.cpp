@@ -20,6 +20,16 @@ struct map_fixture {
     for (std::size_t r = r0; r < r1; ++r)
       for (std::size_t c = c0; c < c1; ++c) obstacle[r * n + c] = 1.0f;
   }
+  // Clears rows [r0, r1) × cols [c0, c1) of obstacles.
+  void open(std::size_t r0, std::size_t r1, std::size_t c0, std::size_t c1) {
+    for (std::size_t r = r0; r < r1; ++r)
+      for (std::size_t c = c0; c < c1; ++c) obstacle[r * n + c] = 0.0f;
+  }
+  // Marks rows [r0, r1) × cols [c0, c1) as the goal.
+  void goal_box(std::size_t r0, std::size_t r1, std::size_t c0, std::size_t c1) {
+    for (std::size_t r = r0; r < r1; ++r)
+      for (std::size_t c = c0; c < c1; ++c) goal[r * n + c] = 1;
+  }
   // The walls of the box rows [r0, r1) × cols [c0, c1), `t` cells thick.
   void box(std::size_t r0, std::size_t r1, std::size_t c0, std::size_t c1, std::size_t t = 1) {
     wall(r0, r0 + t, c0, c1);
@@ -575,10 +585,8 @@ TEST_CASE("planning: square_goal_fallback reaches a goal that lies diagonally fr
   // the obstacle dilation).
   map_fixture m(120);
   m.wall(0, 120, 0, 120);
-  for (std::size_t r = 10; r < 50; ++r)
-    for (std::size_t c = 10; c < 50; ++c) m.obstacle[r * 120 + c] = 0.0f;
-  for (std::size_t r = 74; r < 77; ++r)
-    for (std::size_t c = 74; c < 77; ++c) m.goal[r * 120 + c] = 1;
+  m.open(10, 50, 10, 50);
+  m.goal_box(74, 77, 74, 77);
   const film::pose2 start = at({25, 25}, 0.0);
   film::planning_config cfg;
   cfg.fallback_from_first_decision = true;
@@ -613,6 +621,165 @@ TEST_CASE("planning: square_goal_fallback reaches a goal that lies diagonally fr
   CHECK(nav.square_goal() == 0);
 }
 
+namespace {
+// A closed pocket (rows and cols 10-70) whose only opening is a 5-cell gap in its right wall,
+// closed by FILM's 4x4 obstacle dilation and open on the relaxed 2x2 map; the object lies in its
+// middle at (39-41, 39-41), 30 cells from every wall. The agent stands outside at (40, 100).
+map_fixture pocket_with_object() {
+  map_fixture m(160);
+  m.wall(10, 11, 10, 71);
+  m.wall(70, 71, 10, 71);
+  m.wall(10, 71, 10, 11);
+  m.wall(10, 38, 70, 71);
+  m.wall(43, 71, 70, 71);  // gap: rows 38-42 of column 70
+  m.goal_box(39, 42, 39, 42);
+  return m;
+}
+
+// Everything is obstacle except the agent's room (rows and cols 10-69) and an alcove below it
+// (rows 70-89, cols 20-34); the object sits at (75-77, 75-77), diagonally beyond the room's corner.
+// The cross's row arm reaches the alcove only at a large degree (~40), a square around the object
+// reaches the room's corner at a small half-width.
+map_fixture room_with_alcove() {
+  map_fixture m(120);
+  m.wall(0, 120, 0, 120);
+  m.open(10, 70, 10, 70);
+  m.open(70, 90, 20, 35);
+  m.goal_box(75, 78, 75, 78);
+  return m;
+}
+}  // namespace
+
+TEST_CASE("planning: early_fallback_degree reaches a found object on the relaxed map before the cross grows far",
+          "[planning]") {
+  const map_fixture m = pocket_with_object();
+  const std::vector<std::uint8_t> truth(m.obstacle.begin(), m.obstacle.end());
+  const film::pose2 start = at({40, 100}, 180.0);
+  film::planning_config cfg;
+  cfg.relaxed_obstacle_dilation = 2;
+  cfg.fallback_from_first_decision = true;
+  // Without the option the cross grows until an arm leaves the pocket (about 33: through a wall
+  // and its dilation), and the agent stops outside the pocket.
+  film::navigator<> film_rule(160, 160, cfg);
+  const film::nav_decision a = film_rule.next_action(m.obs(), start, m.g());
+  INFO("without the option: degree " << film_rule.dilation_degree() << ", relaxed " << film_rule.relaxed());
+  REQUIRE(std::isfinite(a.goal_distance_cells));
+  REQUIRE_FALSE(film_rule.relaxed());
+  REQUIRE(film_rule.dilation_degree() > 30);
+  film::pose2 end;
+  film_rule.reset();
+  REQUIRE(drive(film_rule, m, truth, start, 600, &end) >= 0);
+  const bool inside = end.x_m < 70 * 0.05 && end.y_m > 10 * 0.05 && end.y_m < 70 * 0.05;
+  CHECK_FALSE(inside);
+
+  cfg.early_fallback_degree = 30;
+  film::navigator<> nav(160, 160, cfg);
+  const film::nav_decision b = nav.next_action(m.obs(), start, m.g());
+  INFO("with it: degree " << nav.dilation_degree() << ", relaxed " << nav.relaxed() << ", distance "
+                          << b.goal_distance_cells);
+  REQUIRE(nav.relaxed());
+  REQUIRE(nav.dilation_degree() == 0);  // the object's own region, through the gap
+  REQUIRE(b.real_goal);
+  REQUIRE(nav.early_relaxed_maps() == 1);
+  // Driven by a point agent, it enters the pocket and stops within the stop distance of the object.
+  nav.reset();
+  const int steps = drive(nav, m, truth, start, 600, &end);
+  REQUIRE(steps > 0);
+  CHECK(std::hypot(end.x_m - 40.5 * 0.05, end.y_m - 40.5 * 0.05) < 0.55 + 1.5 * 0.05);
+  nav.new_goal();
+  CHECK_FALSE(nav.relaxed());
+}
+
+TEST_CASE("planning: early_fallback_degree takes the square goal before the cross grows far", "[planning]") {
+  const map_fixture m = room_with_alcove();
+  const std::vector<std::uint8_t> truth(m.obstacle.begin(), m.obstacle.end());
+  const film::pose2 start = at({40, 40}, 0.0);
+  film::planning_config cfg;
+  cfg.relaxed_obstacle_dilation = 2;
+  cfg.fallback_from_first_decision = true;
+  cfg.square_goal_fallback = 18;
+  film::navigator<> film_rule(120, 120, cfg);
+  (void)film_rule.next_action(m.obs(), start, m.g());
+  INFO("without the option: degree " << film_rule.dilation_degree() << ", square " << film_rule.square_goal());
+  REQUIRE(film_rule.dilation_degree() > 30);  // the row arm into the alcove
+  REQUIRE(film_rule.square_goal() == 0);
+
+  cfg.early_fallback_degree = 30;
+  film::navigator<> nav(120, 120, cfg);
+  const film::nav_decision b = nav.next_action(m.obs(), start, m.g());
+  INFO("with it: degree " << nav.dilation_degree() << ", square " << nav.square_goal() << ", relaxed "
+                          << nav.relaxed());
+  REQUIRE(b.real_goal);
+  REQUIRE_FALSE(nav.relaxed());  // the relaxed map was tried, failed and was undone
+  REQUIRE(nav.dilation_degree() == 30);
+  REQUIRE(nav.square_goal() >= 1);
+  REQUIRE(nav.square_goal() <= 18);
+  REQUIRE(nav.early_relaxed_maps() == 0);
+  REQUIRE(nav.early_square_goals() == 1);
+  // The agent stops at the room's corner, near the object; FILM's cross takes it into the alcove.
+  film::pose2 end;
+  const std::size_t k = nav.square_goal();
+  nav.reset();
+  REQUIRE(drive(nav, m, truth, start, 400, &end) > 0);
+  const double cheb = std::max(std::fabs(end.y_m / 0.05 - 76.5), std::fabs(end.x_m / 0.05 - 76.5));
+  CHECK(cheb <= static_cast<double>(k) + 1.5 + 7.0 + 2.0);  // square edge + goal extent + stop distance + rounding
+  film_rule.reset();
+  REQUIRE(drive(film_rule, m, truth, start, 400, &end) > 0);
+  CHECK(end.y_m / 0.05 > 69.0);  // in the alcove
+  CHECK(end.x_m / 0.05 < 35.0);
+}
+
+TEST_CASE("planning: early_fallback_degree restores the map and its strips when neither fallback reaches",
+          "[planning]") {
+  // The alcove room without the square fallback: the relaxed map does not reach the object either,
+  // so every decision must be the one without the option, collision strips included (an unmapped
+  // block on the way makes the agent bump and mark strips before and between the fallbacks).
+  const map_fixture m = room_with_alcove();
+  std::vector<std::uint8_t> truth(m.obstacle.begin(), m.obstacle.end());
+  for (std::size_t r = 56; r < 64; ++r)
+    for (std::size_t c = 26; c < 46; ++c) truth[r * 120 + c] = 1;  // not on the map, across the way
+  film::planning_config cfg;
+  cfg.relaxed_obstacle_dilation = 2;
+  cfg.fallback_from_first_decision = true;
+  film::navigator<> plain(120, 120, cfg);
+  cfg.early_fallback_degree = 30;
+  film::navigator<> nav(120, 120, cfg);
+  film::pose2 pa = at({40, 40}, 0.0), pb = pa;
+  std::size_t collided = 0;
+  bool retried = false;
+  for (int step = 0; step < 200; ++step) {
+    const film::nav_decision a = plain.next_action(m.obs(), pa, m.g());
+    const film::nav_decision b = nav.next_action(m.obs(), pb, m.g());
+    INFO("decision " << step);
+    REQUIRE(a.action == b.action);
+    REQUIRE(a.goal_distance_cells == b.goal_distance_cells);
+    REQUIRE(a.short_term_goal == b.short_term_goal);
+    REQUIRE(plain.dilation_degree() == nav.dilation_degree());
+    REQUIRE(std::equal(plain.collision_map().data, plain.collision_map().data + 120 * 120, nav.collision_map().data));
+    if (step == 0 || retried) REQUIRE(nav.dilation_degree() > 30);  // so the fallbacks were tried at 30, and undone
+    retried = false;
+    if (a.action == film::action_kind::stop) break;
+    if (a.action == film::action_kind::rotate_left) pa.theta_deg = film::wrap_deg(pa.theta_deg + 90);
+    if (a.action == film::action_kind::rotate_right) pa.theta_deg = film::wrap_deg(pa.theta_deg - 90);
+    if (a.action == film::action_kind::move_ahead) {
+      const film::pose2 next = film::apply_odometry(pa, 0.25, 0.0, 0.0);
+      const auto r = static_cast<std::size_t>(std::floor(next.y_m / 0.05)), c = static_cast<std::size_t>(std::floor(next.x_m / 0.05));
+      if (truth[r * 120 + c] == 0) {
+        pa = next;
+      } else {  // and a goal change (as the agent's new search goal): the fallbacks run again, with the strip
+        ++collided;
+        plain.new_goal();
+        nav.new_goal();
+        retried = true;
+      }
+    }
+    pb = pa;
+  }
+  INFO("collisions " << collided);
+  CHECK(collided > 0);
+  CHECK(nav.early_relaxed_maps() == 0);
+}
+
 TEST_CASE("planning: bad configuration and shapes throw", "[planning][errors]") {
   using Catch::Matchers::Contains;
   film::planning_config cfg;
@@ -624,6 +791,15 @@ TEST_CASE("planning: bad configuration and shapes throw", "[planning][errors]") 
   cfg = {};
   cfg.relaxed_keeps_blocked_moves = true;
   REQUIRE_THROWS_WITH(film::navigator<>(10, 10, cfg), Contains("relaxed_keeps_blocked_moves needs avoid_blocked_moves"));
+  cfg = {};
+  cfg.early_fallback_degree = 30;
+  REQUIRE_THROWS_WITH(film::navigator<>(10, 10, cfg),
+                      Contains("early_fallback_degree 30 needs relaxed_obstacle_dilation or square_goal_fallback > 0 "
+                               "(they are 0, 0)"));
+  cfg.square_goal_fallback = 18;
+  REQUIRE_NOTHROW(film::navigator<>(10, 10, cfg));
+  cfg.early_fallback_degree = 59;
+  REQUIRE_THROWS_WITH(film::navigator<>(10, 10, cfg), Contains("must be < max_goal_dilation - 1 = 59"));
   cfg = {};
   cfg.cell_size_m = -1;
   REQUIRE_THROWS_WITH(film::navigator<>(10, 10, cfg), Contains("cell_size_m -1"));

@@ -278,6 +278,12 @@ inline constexpr std::size_t film_plus_map_cells = 320;
 /// so at 1.5 m the agent interacts from where the environment's own 1.5 m test fails.
 inline constexpr double film_plus_learned_depth_visibility_m = 1.4;
 
+/// film+'s `planning_config::early_fallback_degree`: the cross-dilation degree at which the relaxed
+/// map and the square goal are tried before the cross grows further, 30 cells = 1.5 m, the
+/// automaton's visibility distance (FILM_SPEC §5.2) at 5 cm cells. On valid_seen (gt + gt) 26–36
+/// gave the same successes, 14 and 20 lost episodes that the later fallbacks solve (docs/planning.md).
+inline constexpr std::size_t film_plus_early_fallback_degree = 30;
+
 /// Turns on film's options that are not FILM's rules (`film_eval --planner film+`; all off in
 /// film_alfred()). With `depth = depth_source::learned` also the visibility test at
 /// `film_plus_learned_depth_visibility_m` (docs/agent.md). The map: `film_plus_map_cells` square
@@ -293,7 +299,8 @@ inline constexpr double film_plus_learned_depth_visibility_m = 1.4;
 /// with `search_inside_after_failed_pickups` = 2 and `failed_pickup_receptacles` = {Cabinet, Drawer},
 /// `reparse_alternatives` = 10 after `reparse_after_decisions` = 400 (docs/agent.md), and the planner's
 /// `relaxed_obstacle_dilation` = 2, `fallback_from_first_decision`, `stop_when_blocked_near_goal`,
-/// `square_goal_fallback` = 18, `avoid_blocked_moves` and `relaxed_keeps_blocked_moves` (docs/planning.md).
+/// `square_goal_fallback` = 18, `early_fallback_degree` = `film_plus_early_fallback_degree`,
+/// `avoid_blocked_moves` and `relaxed_keeps_blocked_moves` (docs/planning.md).
 inline void enable_film_plus(agent_config& c, depth_source depth = depth_source::ground_truth) {
   c.grid = grid_geometry(film_plus_map_cells, film_plus_map_cells, c.grid.cell_size_m());
   if (depth == depth_source::learned) c.automaton.visibility_distance_m = film_plus_learned_depth_visibility_m;
@@ -301,6 +308,7 @@ inline void enable_film_plus(agent_config& c, depth_source depth = depth_source:
   c.planning.stop_when_blocked_near_goal = true;
   c.planning.square_goal_fallback = 18;  // 0.9 m; 30 gave the same full split (docs/history/agent.md, ninth session)
   c.planning.relaxed_obstacle_dilation = 2;
+  c.planning.early_fallback_degree = film_plus_early_fallback_degree;
   c.planning.fallback_from_first_decision = true;
   c.planning.turn_on_blocked_diagonal = true;
   c.planning.avoid_blocked_moves = true;

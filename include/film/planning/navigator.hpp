@@ -70,6 +70,7 @@ class navigator {
     prow_ = rows + 2 * cfg_.pad;
     pcol_ = cols + 2 * cfg_.pad;
     collision_.assign(rows * cols, 0);
+    if (cfg_.early_fallback_degree > 0) saved_collision_.reserve(rows * cols);  // try_early_fallbacks()
     visited_.assign(rows * cols, 0);
     trav_.assign(prow_ * pcol_, 0);
     field_trav_.assign(prow_ * pcol_, 0);
@@ -166,14 +167,21 @@ class navigator {
     if (!std::isfinite(d_agent) && (decisions_ > 1 || cfg_.fallback_from_first_decision)) {
       fallback = true;
       if (!wall_goal_ && (found || cfg_.semantic_policy)) {
-        d_agent = grow_goal_dilation(found, agent_p);
+        // The relaxed map's degrees below this one failed in this decision (early_fallback_degree).
+        std::size_t relaxed_failed_to = 0;
+        if (found && cfg_.early_fallback_degree > 0 && !relaxed_ && square_ == 0 &&
+            degree_ < cfg_.early_fallback_degree) {
+          d_agent = grow_target(degree_, cfg_.early_fallback_degree, found, agent_p);
+          if (!std::isfinite(d_agent)) {
+            d_agent = try_early_fallbacks(obstacle, agent, agent_p);
+            if (!std::isfinite(d_agent) && cfg_.relaxed_obstacle_dilation > 0) relaxed_failed_to = cfg_.early_fallback_degree;
+          }
+        }
+        if (!std::isfinite(d_agent)) d_agent = grow_goal_dilation(found, agent_p);
         // Not in FILM (planning_config::relaxed_obstacle_dilation): retry on thinner obstacles.
         if (!std::isfinite(d_agent) && cfg_.relaxed_obstacle_dilation > 0 && !relaxed_) {
-          relaxed_ = true;
-          std::fill(collision_.begin(), collision_.end(), std::uint8_t{0});  // strips marked so far
-          build_traversable(obstacle, agent);
-          if (cfg_.relaxed_keeps_blocked_moves && !blocked_.empty()) keep_blocked_strips(obstacle, agent, agent_p);
-          degree_ = 0;
+          enter_relaxed(obstacle, agent, agent_p);
+          degree_ = relaxed_failed_to;
           d_agent = solve_target(found, agent_p);
           if (!std::isfinite(d_agent)) d_agent = grow_goal_dilation(found, agent_p);
         }
@@ -262,6 +270,12 @@ class navigator {
   [[nodiscard]] std::size_t fmm_solves() const noexcept { return solves_; }
   /// Distance fields reused instead of a solve since construction.
   [[nodiscard]] std::size_t field_reuses() const noexcept { return reuses_; }
+  /// Found targets reached on the relaxed map instead of a cross grown past
+  /// `planning_config::early_fallback_degree`, since construction.
+  [[nodiscard]] std::size_t early_relaxed_maps() const noexcept { return early_relaxed_; }
+  /// Found targets reached through the square goal instead of a cross grown past
+  /// `planning_config::early_fallback_degree`, since construction.
+  [[nodiscard]] std::size_t early_square_goals() const noexcept { return early_square_; }
   /// Solves of the dilation fallback skipped as unreachable (`planning_config::skip_unreachable_solves`).
   [[nodiscard]] std::size_t skipped_solves() const noexcept { return skipped_; }
   /// Solves (counted in fmm_solves()) that resumed the previous one and kept some of its values
@@ -325,6 +339,45 @@ class navigator {
     if (area_m2 >= cfg_.boxed_in_area_m2 || region_.size() == free_region) return;
     std::fill(collision_.begin(), collision_.end(), std::uint8_t{0});  // they box the agent in
     build_traversable(obstacle, agent);
+  }
+
+  // planning_config::relaxed_obstacle_dilation: the relaxed map replaces the configured one until
+  // the goal changes, without the collision strips marked so far (and with the remembered blocked
+  // moves' strips, planning_config::relaxed_keeps_blocked_moves).
+  void enter_relaxed(strided_view<const float, 2> obstacle, cell agent, cell agent_p) {
+    relaxed_ = true;
+    std::fill(collision_.begin(), collision_.end(), std::uint8_t{0});  // strips marked so far
+    build_traversable(obstacle, agent);
+    if (cfg_.relaxed_keeps_blocked_moves && !blocked_.empty()) keep_blocked_strips(obstacle, agent, agent_p);
+  }
+
+  // planning_config::early_fallback_degree: the found target is unreachable up to that degree on
+  // the configured map. Tries the relaxed map at degrees 0 to it, then the square goal; returns the
+  // agent's distance to the first that reaches it, or, with the configured map, its strips and the
+  // degree restored, +inf.
+  double try_early_fallbacks(strided_view<const float, 2> obstacle, cell agent, cell agent_p) {
+    double d_agent = std::numeric_limits<double>::infinity();
+    if (cfg_.relaxed_obstacle_dilation > 0) {
+      const std::size_t degree = degree_;
+      saved_collision_.assign(collision_.begin(), collision_.end());
+      enter_relaxed(obstacle, agent, agent_p);
+      degree_ = 0;
+      d_agent = solve_target(true, agent_p);
+      if (!std::isfinite(d_agent)) d_agent = grow_target(degree_, cfg_.early_fallback_degree, true, agent_p);
+      if (std::isfinite(d_agent)) {
+        ++early_relaxed_;
+        return d_agent;
+      }
+      relaxed_ = false;
+      std::copy(saved_collision_.begin(), saved_collision_.end(), collision_.begin());
+      build_traversable(obstacle, agent);
+      degree_ = degree;
+    }
+    if (cfg_.square_goal_fallback > 0) {
+      d_agent = grow_square_goal(agent_p);
+      if (std::isfinite(d_agent)) ++early_square_;
+    }
+    return d_agent;
   }
 
   // §2.2: the padded traversable map into trav_, with the configured obstacle dilation or, while
@@ -572,6 +625,9 @@ class navigator {
   std::size_t degree_ = 0;
   std::size_t square_ = 0;  // planning_config::square_goal_fallback: the square's half-width (0 = FILM's cross)
   bool relaxed_ = false;  // planning_config::relaxed_obstacle_dilation in force (until new_goal())
+  std::vector<std::uint8_t> saved_collision_;  // try_early_fallbacks(): the strips to restore
+  std::size_t early_relaxed_ = 0;              // planning_config::early_fallback_degree: relaxed maps kept
+  std::size_t early_square_ = 0;               // ... and square goals kept
   std::vector<blocked_move> blocked_;  // planning_config::avoid_blocked_moves: this episode's blocked moves
   std::size_t vetoed_ = 0;
   std::optional<cell> wall_goal_;

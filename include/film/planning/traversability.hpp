@@ -86,6 +86,19 @@ struct planning_config {
   /// is then boxed in by its own map (every goal unreachable, every wall goal at its own cell), and so
   /// can the collision strips.
   std::size_t relaxed_obstacle_dilation = 0;
+  /// Not in FILM (0 = off, FILM: the relaxed map and the square goal are tried only once the cross
+  /// fails at every degree up to max_goal_dilation). When a *found* target is still unreachable at
+  /// this cross-dilation degree, the navigator first tries relaxed_obstacle_dilation's map (degrees 0
+  /// to this one; kept until the goal changes, as there), then square_goal_fallback's square (on the
+  /// configured map), before growing the cross further; when neither reaches the target, the
+  /// configured map, its collision strips and the degree are restored and §2.7 goes on from this
+  /// degree as without the option. Why: at degree d the agent stops up to about d · cell + 0.35 m
+  /// from the object's centre, along one arm of the cross; past the automaton's visibility distance
+  /// (1.5 m) it cannot interact from there, while a gap the 4×4 obstacle dilation closes, or an
+  /// approach diagonal from the object, may be a few cells away (docs/planning.md: valid_seen
+  /// episode 66 stopped 2.4 m from a floor lamp at degree 48). Cells of cross dilation; needs
+  /// relaxed_obstacle_dilation or square_goal_fallback, and < max_goal_dilation − 1.
+  std::size_t early_fallback_degree = 0;
   /// Not in FILM (false = FILM). FILM handles an unreachable goal (§2.7) only after the first
   /// decision of an episode; at the first one the agent's distance is the filled value (field max + 1),
   /// which passes the stop test whenever the goal's reachable field is small, so an object seen in the
@@ -141,6 +154,13 @@ struct planning_config {
     detail::require(relaxed_obstacle_dilation < obstacle_dilation,
                     "film::planning_config::validate(): relaxed_obstacle_dilation ", relaxed_obstacle_dilation,
                     " must be < obstacle_dilation ", obstacle_dilation, " (0 = off)");
+    detail::require(early_fallback_degree == 0 ||
+                        ((relaxed_obstacle_dilation > 0 || square_goal_fallback > 0) &&
+                         early_fallback_degree + 1 < max_goal_dilation),
+                    "film::planning_config::validate(): early_fallback_degree ", early_fallback_degree,
+                    " needs relaxed_obstacle_dilation or square_goal_fallback > 0 (they are ", relaxed_obstacle_dilation,
+                    ", ", square_goal_fallback, ") and must be < max_goal_dilation - 1 = ",
+                    max_goal_dilation > 0 ? max_goal_dilation - 1 : 0, " (0 = off)");
     detail::require(step_size >= 1, "film::planning_config::validate(): step_size 0, expected >= 1");
     detail::require(collision_width >= 1 && collision_width <= collision_width_max,
                     "film::planning_config::validate(): collision_width ", collision_width, " must be in [1, ",
