@@ -281,7 +281,7 @@ inline constexpr double film_plus_learned_depth_visibility_m = 1.4;
 /// film+'s `planning_config::early_fallback_degree`: the cross-dilation degree at which the relaxed
 /// map and the square goal are tried before the cross grows further, 30 cells = 1.5 m, the
 /// automaton's visibility distance (FILM_SPEC §5.2) at 5 cm cells. On valid_seen (gt + gt) 26–36
-/// gave the same successes, 14 and 20 lost episodes that the later fallbacks solve (docs/planning.md).
+/// gave the same successes; 14 and 20 lost episodes that the cross alone solves (docs/planning.md).
 inline constexpr std::size_t film_plus_early_fallback_degree = 30;
 
 /// Turns on film's options that are not FILM's rules (`film_eval --planner film+`; all off in

@@ -167,7 +167,7 @@ class navigator {
     if (!std::isfinite(d_agent) && (decisions_ > 1 || cfg_.fallback_from_first_decision)) {
       fallback = true;
       if (!wall_goal_ && (found || cfg_.semantic_policy)) {
-        // The relaxed map's degrees below this one failed in this decision (early_fallback_degree).
+        // The relaxed map failed at degrees 0 to this one in this decision (early_fallback_degree).
         std::size_t relaxed_failed_to = 0;
         if (found && cfg_.early_fallback_degree > 0 && !relaxed_ && square_ == 0 &&
             degree_ < cfg_.early_fallback_degree) {
