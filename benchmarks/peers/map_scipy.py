@@ -2,8 +2,8 @@
 """film's map morphology against SciPy / scikit-image on the same masks, in the same run.
 
 The masks are those of benchmarks/map/bench_morphology.cpp (room-like, about 4 % of the cells on in
-short wall segments; std::mt19937_64 seeded 7), rebuilt here with a Python std::mt19937_64, and
-checked against the C++ generator's first outputs. For each kernel and size (240², FILM's map, and
+short wall segments; std::mt19937_64 seeded 7), rebuilt here with a Python std::mt19937_64, which is
+checked against the C++ standard's reference value (the 10,000th output of the default seed). For each kernel and size (240², FILM's map, and
 960²) the script times:
   square(4)  scipy.ndimage.binary_dilation with a 4x4 structure (FILM_SPEC §2.2; scipy's origin,
              which film::dilate_square reproduces)

@@ -28,19 +28,27 @@ film::degraded_perception_config config(long variant) {
   return c;
 }
 
-void bm_estimate_depth(benchmark::State& state) {
-  const film::observation o = frame();
-  std::vector<float> depth(o.height_px * o.width_px);
-  const film::depth_view out = film::make_view(depth.data(), o.height_px, o.width_px);
+// Times `call(backend)`: the ground truth for variant 0, else degraded_perception(config(variant)).
+template <class Call>
+void time_backend(benchmark::State& state, Call&& call) {
   film::ground_truth_perception gt;
   film::degraded_perception degraded(config(state.range(0)));
   for (auto _ : state) {
     if (state.range(0) == 0)
-      gt.estimate_depth(o, out);
+      call(gt);
     else
-      degraded.estimate_depth(o, out);
-    benchmark::DoNotOptimize(depth.data());
+      call(degraded);
   }
+}
+
+void bm_estimate_depth(benchmark::State& state) {
+  const film::observation o = frame();
+  std::vector<float> depth(o.height_px * o.width_px);
+  const film::depth_view out = film::make_view(depth.data(), o.height_px, o.width_px);
+  time_backend(state, [&](auto& backend) {
+    backend.estimate_depth(o, out);
+    benchmark::DoNotOptimize(depth.data());
+  });
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(depth.size()));
 }
 BENCHMARK(bm_estimate_depth)->ArgName("variant")->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
@@ -51,15 +59,10 @@ void bm_segment(benchmark::State& state) {
   std::vector<std::int32_t> labels(n), ids(n);
   const film::segmentation_out out{film::make_view(labels.data(), o.height_px, o.width_px),
                                    film::make_view(ids.data(), o.height_px, o.width_px)};
-  film::ground_truth_perception gt;
-  film::degraded_perception degraded(config(state.range(0)));
-  for (auto _ : state) {
-    if (state.range(0) == 0)
-      gt.segment(o, out);
-    else
-      degraded.segment(o, out);
+  time_backend(state, [&](auto& backend) {
+    backend.segment(o, out);
     benchmark::DoNotOptimize(labels.data());
-  }
+  });
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(n));
 }
 BENCHMARK(bm_segment)->ArgName("variant")->Args({0})->Args({1})->Args({3})->Unit(benchmark::kMillisecond);
