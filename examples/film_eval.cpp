@@ -12,6 +12,8 @@
 // with the agent's path and goals (<out>/pictures/<k>_map.png) and the last search distribution
 // (<out>/pictures/<k>_search.png). With --trace, every episode run also writes its per-action log
 // (agent::log()) to <out>/traces/<k>.jsonl; `--shard k/N` with N the suite size runs episode k alone.
+// `--frames A:B` adds the frames trace rows A..B were chosen on, interaction masks tinted magenta
+// (<out>/traces/<k>_frames/<row>.png): what the agent saw and which pixels it sent.
 #include <film/agent/agent.hpp>
 #include <film/agent/colour_segmenter.hpp>
 #include <film/agent/episode.hpp>
@@ -43,6 +45,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -69,6 +72,7 @@ struct settings {
   std::string parser_model;
   bool quiet = false;
   bool trace = false;  // write <out>/traces/<k>.jsonl
+  std::string frames;  // --frames A:B (with --trace): the frames of trace rows A..B as pictures
   std::string planner = "film";  // film | film+ (presets::enable_film_plus: film's options that are not in FILM)
 };
 
@@ -193,6 +197,38 @@ void write_trace(const fs::path& dir, std::size_t k, const eval_agent& a) {
   if (!out) throw std::runtime_error("film_eval: --trace: cannot write " + path.string());
 }
 
+// --frames A:B: the first and last trace row (0-based, as the lines of <k>.jsonl) to draw.
+std::pair<std::size_t, std::size_t> parse_frame_rows(const std::string& text) {
+  const auto fail = [&] {
+    throw std::invalid_argument("film_eval: --frames '" + text + "': expected A:B, two trace rows with A <= B");
+  };
+  const auto colon = text.find(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 == text.size()) fail();
+  const auto number = [&](const std::string& t) -> std::size_t {
+    if (t.find_first_not_of("0123456789") != std::string::npos || t.size() > 9) fail();
+    return static_cast<std::size_t>(std::stoul(t));
+  };
+  const std::size_t a = number(text.substr(0, colon)), b = number(text.substr(colon + 1));
+  if (a > b) fail();
+  return {a, b};
+}
+
+// The frame trace row `row`'s action was chosen on, with the action's interaction mask (if any)
+// tinted magenta: <dir>/<row>.png.
+void write_frame(const fs::path& dir, std::size_t row, const film::observation& seen, const film::action& act) {
+  std::vector<std::uint8_t> img(seen.rgb);
+  const bool mask = !act.mask.empty() && act.mask_rows == seen.height_px && act.mask_cols == seen.width_px;
+  if (mask)
+    for (std::size_t i = 0; i < act.mask.size(); ++i)
+      if (act.mask[i] != 0) {
+        img[3 * i] = static_cast<std::uint8_t>((img[3 * i] + 255) / 2);
+        img[3 * i + 1] = static_cast<std::uint8_t>(img[3 * i + 1] / 2);
+        img[3 * i + 2] = static_cast<std::uint8_t>((img[3 * i + 2] + 255) / 2);
+      }
+  film::write_png(dir / (std::to_string(row) + ".png"),
+                  film::make_view(static_cast<const std::uint8_t*>(img.data()), seen.height_px, seen.width_px, std::size_t{3}));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -224,6 +260,9 @@ int main(int argc, char** argv) {
   app.add_flag("--trace", s.trace,
                "write each episode's per-action log to <out>/traces/<k>.jsonl (--shard k/N, N = suite size, runs "
                "episode k alone)");
+  app.add_option("--frames", s.frames,
+                 "with --trace: write the frames trace rows A..B were chosen on (their interaction masks tinted "
+                 "magenta) to <out>/traces/<k>_frames/<row>.png, e.g. --frames 140:150");
   app.add_option("--planner", s.planner,
                  "film = FILM's navigation rules; film+ = with film's options (presets::enable_film_plus)")
       ->check(CLI::IsMember({"film", "film+"}))
@@ -269,6 +308,8 @@ int main(int argc, char** argv) {
     film::sim_episode_options eo;
     eo.ground_truth_language = s.language == "gt";
     eo.step_instructions = s.steps;
+    if (!s.frames.empty() && !s.trace) throw std::invalid_argument("film_eval: --frames needs --trace");
+    const auto frame_rows = s.frames.empty() ? std::pair<std::size_t, std::size_t>{1, 0} : parse_frame_rows(s.frames);
 
     const auto run_one = [&](const film::episode_context& ctx) {
       film::sim::scene scene;
@@ -285,7 +326,15 @@ int main(int argc, char** argv) {
         id = scene.goal.task_id;
       }
       auto agent = make_agent(s, language, ctx.seed);
-      film::episode_result r = film::evaluate_sim_episode(scene, agent, ctx.seed, eo);
+      film::sim_episode_options opts = eo;
+      const fs::path frames_dir = out_dir / "traces" / (std::to_string(ctx.index) + "_frames");
+      if (!s.frames.empty()) {
+        fs::create_directories(frames_dir);
+        opts.run.before_step = [&](std::size_t row, const film::observation& seen, const film::action& act) {
+          if (row >= frame_rows.first && row <= frame_rows.second) write_frame(frames_dir, row, seen, act);
+        };
+      }
+      film::episode_result r = film::evaluate_sim_episode(scene, agent, ctx.seed, opts);
       r.index = ctx.index;
       r.id = id;
       const std::size_t ordinal = ctx.index / part.count;  // position within this shard

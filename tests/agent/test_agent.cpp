@@ -42,6 +42,55 @@ TEST_CASE("agent: composes over archetype backends and runs an episode to its en
   CHECK(a.decision_records().size() == a.log().size());
 }
 
+TEST_CASE("agent: run_options::before_step sees every action with the frame it was chosen on", "[agent]") {
+  const auto seed = film::testing::test_seed(5);
+  INFO("seed " << seed);
+  const auto ep = film::sim::generate_episode(seed);
+  // The frames and actions of the episode, replayed by hand (the same seed gives the same episode).
+  std::vector<std::vector<std::uint8_t>> frames;
+  std::vector<film::action> actions;
+  {
+    film::sim::simulator env(ep.start);
+    auto a = make_agent();
+    film::observation o = env.reset();
+    o = env.step(film::action::look_down(15)).obs;
+    a.begin_episode(o, ep.start.goal.sentence, film::instruction_of(ep.start.goal), seed);
+    while (!a.done()) {
+      const auto act = a.act();
+      if (act.kind == film::action_kind::stop) break;
+      frames.push_back(o.rgb);
+      actions.push_back(act);
+      auto r = env.step(act);
+      a.observe(r);
+      o = std::move(r.obs);
+    }
+  }
+  REQUIRE(actions.size() > 10);
+  film::sim::simulator env(ep.start);
+  auto a = make_agent();
+  std::size_t calls = 0, mismatched_frames = 0, mismatched_actions = 0, interactions = 0;
+  film::run_options opt;
+  opt.before_step = [&](std::size_t index, const film::observation& seen, const film::action& act) {
+    REQUIRE(index == calls);
+    ++calls;
+    if (index >= actions.size()) return;
+    if (seen.rgb != frames[index]) ++mismatched_frames;
+    if (act.kind != actions[index].kind || act.amount != actions[index].amount || act.mask != actions[index].mask)
+      ++mismatched_actions;
+    if (film::is_interaction(act.kind)) {
+      ++interactions;
+      CHECK(act.mask.size() == seen.height_px * seen.width_px);
+    }
+  };
+  const auto t = film::run_episode(env, a, ep.start.goal.sentence, film::instruction_of(ep.start.goal), seed, opt);
+  CHECK(calls == actions.size());
+  CHECK(calls + 1 == t.steps);  // every step but the setup look
+  CHECK(calls == a.log().size());
+  CHECK(mismatched_frames == 0);
+  CHECK(mismatched_actions == 0);
+  CHECK(interactions > 0);
+}
+
 TEST_CASE("agent: odometry tracks the simulator's true motion without reading its pose", "[agent]") {
   const auto seed = film::testing::test_seed(17);
   INFO("seed " << seed);

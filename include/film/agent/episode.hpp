@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -39,6 +40,11 @@ struct run_options {
   /// agent starts at its navigation horizon 45. Set false for environments that start at 45.
   bool setup_look_down = true;
   std::size_t max_steps = 1000;   ///< hard cap on simulator steps (the automaton's own limit applies too)
+  /// Called before each of the agent's actions is sent, with the action's index in the episode
+  /// (0 = the first action after the setup look, as in agent::log()), the observation the agent
+  /// chose it on, and the action (an interaction with its mask). For pictures and debugging
+  /// (`film_eval --frames`); empty = not called. It must not keep the observation's reference.
+  std::function<void(std::size_t index, const observation& seen, const action& act)> before_step;
 };
 
 /// Runs one episode of `a` in `env`: reset, FILM's setup look, then act/step/observe until the agent
@@ -59,10 +65,14 @@ episode_trace run_episode(E& env, Agent& a, std::string_view goal_text, std::opt
     first = std::move(r.obs);
   }
   a.begin_episode(first, goal_text, std::move(known), seed, steps);
-  while (!a.done() && t.steps < opt.max_steps) {
+  step_result r;
+  const observation* seen = &first;  // the frame the next action is chosen on (opt.before_step)
+  for (std::size_t index = 0; !a.done() && t.steps < opt.max_steps; ++index) {
     const action act = a.act();
     if (act.kind == action_kind::stop) break;
-    const step_result r = env.step(act);
+    if (opt.before_step) opt.before_step(index, *seen, act);
+    r = env.step(act);
+    seen = &r.obs;
     ++t.steps;
     if (!r.success) ++t.env_failures;
     a.observe(r);
