@@ -314,6 +314,41 @@ TEST_CASE("alfred_import: no fixed box reaches down into a fridge or a microwave
   CHECK(with_count == 0);
 }
 
+TEST_CASE("alfred_import: what a microwave holds does not lower the furniture in front of it", "[sim_episodes][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  // FloorPlan3's SideTable stands in front of the microwave (recorded at 1.24 m, class-sized
+  // 0.65 m tall). Where a trajectory records a mug in the microwave, the mug once lowered the table
+  // to a 6.5 cm slab under it, inside the microwave's box, and the slab covered the microwave's
+  // floor: a slice put in there was never seen again (train 1765-1767, 1873-1875). In every
+  // FloorPlan3 trajectory the table now stands on the microwave, clear of its box.
+  std::size_t scenes = 0, with_contents = 0;
+  for (const auto& t : all_trajectories(*alfred)) {
+    const auto ep = film::sim::import_alfred(t, *alfred / "layouts");
+    if (ep.start.name != "FloorPlan3") continue;
+    INFO(t.string());
+    const film::sim::scene_object* table = nullptr;
+    const film::sim::scene_object* oven = nullptr;
+    for (const auto& o : ep.start.objects) {
+      if (o.id == "SideTable|+01.02|+01.24|+00.87") table = &o;
+      if (o.id == "Microwave|+01.16|+01.19|+00.85") oven = &o;
+    }
+    REQUIRE(table != nullptr);
+    REQUIRE(oven != nullptr);
+    ++scenes;
+    for (const auto& o : ep.start.objects)
+      if (o.parent >= 0 && &ep.start.objects[static_cast<std::size_t>(o.parent)] == oven) {
+        ++with_contents;
+        break;
+      }
+    CHECK_FALSE(table->box.overlaps(oven->box));
+    CHECK(table->box.lo.y >= oven->box.hi.y - 1e-9);
+  }
+  UNSCOPED_INFO("FloorPlan3 trajectories " << scenes << ", with something in the microwave " << with_contents);
+  CHECK(scenes > 5);
+  CHECK(with_contents > 0);  // the case the rule is about
+}
+
 TEST_CASE("alfred_import: the two doors of a double cabinet get one half each of its front (split_door_twins)",
           "[sim_episodes][data]") {
   const auto alfred = film::testing::alfred_data_dir();

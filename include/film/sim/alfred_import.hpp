@@ -126,6 +126,8 @@ struct import_options {
   double faucet_rise_m = 0.12;
   /// Lift a fixed box that reaches down into a Fridge's or Microwave's box onto its top (see
   /// import_alfred()): with class-typical sizes a wall cabinet or shelf above one would cover its door.
+  /// Objects inside the appliance's box then lower no on-top receptacle around them (it would be
+  /// left as a slab inside the appliance).
   bool uncover_appliances = true;
   /// Split the boxes of door twins (see import_alfred()): two openable receptacles of one class
   /// that hold objects inside (the two doors of a double cabinet) whose recorded positions lie
@@ -768,6 +770,16 @@ inline void add_blocked_cell_fillers(scene& s, std::size_t n_fixed, double heigh
     }
 
   // Lower on-top receptacles under the objects that rest on them, then assign parents by geometry.
+  // What lies in a fridge or a microwave rests there, not on a box the appliance's cuts below
+  // (uncover_appliances) will move: FloorPlan3's SideTable, standing in front of the microwave,
+  // would otherwise be lowered to a slab under the mug inside it and cover the microwave's floor.
+  const auto in_appliance = [&](vec3 c) {
+    for (std::size_t m = 0; m < n_fixed && opt.uncover_appliances; ++m)
+      if ((s.objects[m].cls == alfred_class("Fridge") || s.objects[m].cls == alfred_class("Microwave")) &&
+          s.objects[m].box.contains(c))
+        return true;
+    return false;
+  };
   for (std::size_t r = 0; r < n_fixed; ++r) {
     auto& R = s.objects[r];
     if (R.holds != holding::on_top) continue;
@@ -775,7 +787,7 @@ inline void add_blocked_cell_fillers(scene& s, std::size_t n_fixed, double heigh
     for (std::size_t i = n_fixed; i < s.objects.size(); ++i) {
       const auto& O = s.objects[i];
       const vec3 c = O.box.center();
-      if (!detail::footprint_contains(R.box, c.x, c.z, 0.0)) continue;
+      if (!detail::footprint_contains(R.box, c.x, c.z, 0.0) || in_appliance(c)) continue;
       const bool slab = detail::episode_size_of(R.cls).pivot == detail::episode_pivot::top;
       // A slab (counter, shelf) may sit up to 0.4 m above what rests on it (its id's position is
       // not always its surface); furniture standing on the floor carries what is above its base.
