@@ -314,14 +314,15 @@ TEST_CASE("alfred_import: no fixed box reaches down into a fridge or a microwave
   CHECK(with_count == 0);
 }
 
-TEST_CASE("alfred_import: what a microwave holds does not lower the furniture in front of it", "[sim_episodes][data]") {
+TEST_CASE("alfred_import: FloorPlan3's microwave stands on its table, whatever it holds", "[sim_episodes][data]") {
   const auto alfred = film::testing::alfred_data_dir();
   FILM_REQUIRE_DATA(alfred, "ALFRED data");
-  // FloorPlan3's SideTable stands in front of the microwave (recorded at 1.24 m, class-sized
-  // 0.65 m tall). Where a trajectory records a mug in the microwave, the mug once lowered the table
-  // to a 6.5 cm slab under it, inside the microwave's box, and the slab covered the microwave's
-  // floor: a slice put in there was never seen again (train 1765-1767, 1873-1875). In every
-  // FloorPlan3 trajectory the table now stands on the microwave, clear of its box.
+  // FloorPlan3's microwave stands on a SideTable recorded at 1.24 m, in the microwave's lower half
+  // (class-sized 0.65 m tall from there, the table covered the microwave's door). Where a
+  // trajectory records a mug in the microwave, the mug once lowered the table to a 6.5 cm slab
+  // under it, inside the microwave's box, which covered the microwave's floor: a slice put in there
+  // was never seen again (train 1765-1767, 1873-1875). In every FloorPlan3 trajectory the table now
+  // stands under the microwave, clear of its box.
   std::size_t scenes = 0, with_contents = 0;
   for (const auto& t : all_trajectories(*alfred)) {
     const auto ep = film::sim::import_alfred(t, *alfred / "layouts");
@@ -342,7 +343,7 @@ TEST_CASE("alfred_import: what a microwave holds does not lower the furniture in
         break;
       }
     CHECK_FALSE(table->box.overlaps(oven->box));
-    CHECK(table->box.lo.y >= oven->box.hi.y - 1e-9);
+    CHECK(table->box.hi.y <= oven->box.lo.y + 1e-9);
   }
   UNSCOPED_INFO("FloorPlan3 trajectories " << scenes << ", with something in the microwave " << with_contents);
   CHECK(scenes > 5);

@@ -18,7 +18,8 @@
 ///   and openable ones open towards the interaction pose of the openable file. Every sink basin
 ///   has a faucet: a plan names only the one the expert used, so a basin without a Faucet nearby
 ///   gets one behind it (`import_options::add_missing_faucets`). A fixed box that reaches down
-///   into a fridge's or microwave's box stands on its top instead (`import_options::uncover_appliances`).
+///   into a fridge's or microwave's box stands on its top instead, a table recorded in its lower
+///   half goes under it (`import_options::uncover_appliances`).
 /// - **objects**: one per entry of `scene.object_poses`, bottom-centred at the recorded position,
 ///   with class-typical sizes; their objectIds are formatted from the position (AI2-THOR's
 ///   rounding differs from printf's in the last digit for ~0.5% of ids, so an expert id within
@@ -124,10 +125,11 @@ struct import_options {
   double faucet_offset_m = 0.2;
   /// Height of an added faucet above its basin's recorded position, metres (recorded: 0.11–0.13).
   double faucet_rise_m = 0.12;
-  /// Lift a fixed box that reaches down into a Fridge's or Microwave's box onto its top (see
-  /// import_alfred()): with class-typical sizes a wall cabinet or shelf above one would cover its door.
-  /// Objects inside the appliance's box then lower no on-top receptacle around them (it would be
-  /// left as a slab inside the appliance).
+  /// Lift a fixed box that reaches down into a Fridge's or Microwave's box onto its top, or put a
+  /// table recorded in its lower half under it (see import_alfred()): with class-typical sizes a
+  /// wall cabinet or shelf above one, or the table it stands on, would cover its door. Objects
+  /// inside the appliance's box then lower no on-top receptacle around them (it would be left as a
+  /// slab inside the appliance).
   bool uncover_appliances = true;
   /// Split the boxes of door twins (see import_alfred()): two openable receptacles of one class
   /// that hold objects inside (the two doors of a double cabinet) whose recorded positions lie
@@ -911,10 +913,11 @@ inline void add_blocked_cell_fillers(scene& s, std::size_t n_fixed, double heigh
   }
 
   // Nothing stands in a fridge's or microwave's box: with class-typical sizes a wall cabinet or a
-  // shelf above one (FloorPlan3's SideTable over the microwave) would cover its door, and the
-  // agent could never see it from where the expert opened it. The box above stands on the
-  // appliance; when that would leave something it holds below its bottom, the appliance's top is
-  // cut back under it instead.
+  // shelf above one would cover its door, and the agent could never see it from where the expert
+  // opened it. The box above stands on the appliance; when that would leave something it holds
+  // below its bottom, the appliance's top is cut back under it instead. A table recorded in the
+  // appliance's lower half is what the appliance stands on (FloorPlan3's SideTable under the
+  // microwave, recorded at 1.24 m): it goes under it.
   for (std::size_t m = 0; m < n_fixed && opt.uncover_appliances; ++m) {
     if (s.objects[m].cls != alfred_class("Fridge") && s.objects[m].cls != alfred_class("Microwave")) continue;
     for (std::size_t k = 0; k < n_fixed; ++k) {
@@ -924,8 +927,16 @@ inline void add_blocked_cell_fillers(scene& s, std::size_t n_fixed, double heigh
       bool holds_below = false;
       for (std::size_t i = n_fixed; i < s.objects.size(); ++i)
         holds_below = holds_below || (s.objects[i].parent == static_cast<std::int32_t>(k) && s.objects[i].box.lo.y < M.hi.y);
-      if (holds_below) M.hi.y = C.lo.y;
-      else C.lo.y = M.hi.y;
+      if (holds_below) {
+        M.hi.y = C.lo.y;
+      } else if (s.objects[k].holds == holding::on_top && C.lo.y < M.lo.y + 0.5 * M.size().y) {
+        // A table whose recorded base lies in the appliance's lower half: the appliance stands on it.
+        const double h = C.size().y;
+        C.hi.y = M.lo.y;
+        C.lo.y = std::max(0.0, M.lo.y - h);
+      } else {
+        C.lo.y = M.hi.y;
+      }
     }
   }
 
