@@ -773,8 +773,9 @@ inline void add_blocked_cell_fillers(scene& s, std::size_t n_fixed, double heigh
 
   // Lower on-top receptacles under the objects that rest on them, then assign parents by geometry.
   // What lies in a fridge or a microwave rests there, not on a box the appliance's cuts below
-  // (uncover_appliances) will move: FloorPlan3's SideTable, standing in front of the microwave,
-  // would otherwise be lowered to a slab under the mug inside it and cover the microwave's floor.
+  // (uncover_appliances) will move: FloorPlan3's SideTable, whose class-sized box reaches up
+  // through the microwave, would otherwise be lowered to a slab under the mug inside it, left
+  // inside the microwave's box, covering its floor.
   const auto in_appliance = [&](vec3 c) {
     for (std::size_t m = 0; m < n_fixed && opt.uncover_appliances; ++m)
       if ((s.objects[m].cls == alfred_class("Fridge") || s.objects[m].cls == alfred_class("Microwave")) &&
