@@ -36,6 +36,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -45,6 +46,8 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <string_view>
+#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -202,13 +205,16 @@ std::pair<std::size_t, std::size_t> parse_frame_rows(const std::string& text) {
   const auto fail = [&] {
     throw std::invalid_argument("film_eval: --frames '" + text + "': expected A:B, two trace rows with A <= B");
   };
-  const auto colon = text.find(':');
-  if (colon == std::string::npos || colon == 0 || colon + 1 == text.size()) fail();
-  const auto number = [&](const std::string& t) -> std::size_t {
-    if (t.find_first_not_of("0123456789") != std::string::npos || t.size() > 9) fail();
-    return static_cast<std::size_t>(std::stoul(t));
+  const std::string_view t(text);
+  const auto colon = t.find(':');
+  if (colon == std::string_view::npos) fail();
+  const auto number = [&](std::string_view part) {  // as film::shard::parse() reads i/n
+    std::size_t v = 0;
+    const auto [p, ec] = std::from_chars(part.data(), part.data() + part.size(), v);
+    if (part.empty() || ec != std::errc{} || p != part.data() + part.size()) fail();
+    return v;
   };
-  const std::size_t a = number(text.substr(0, colon)), b = number(text.substr(colon + 1));
+  const std::size_t a = number(t.substr(0, colon)), b = number(t.substr(colon + 1));
   if (a > b) fail();
   return {a, b};
 }
@@ -309,7 +315,8 @@ int main(int argc, char** argv) {
     eo.ground_truth_language = s.language == "gt";
     eo.step_instructions = s.steps;
     if (!s.frames.empty() && !s.trace) throw std::invalid_argument("film_eval: --frames needs --trace");
-    const auto frame_rows = s.frames.empty() ? std::pair<std::size_t, std::size_t>{1, 0} : parse_frame_rows(s.frames);
+    std::pair<std::size_t, std::size_t> frame_rows{};
+    if (!s.frames.empty()) frame_rows = parse_frame_rows(s.frames);
 
     const auto run_one = [&](const film::episode_context& ctx) {
       film::sim::scene scene;
@@ -327,10 +334,11 @@ int main(int argc, char** argv) {
       }
       auto agent = make_agent(s, language, ctx.seed);
       film::sim_episode_options opts = eo;
-      const fs::path frames_dir = out_dir / "traces" / (std::to_string(ctx.index) + "_frames");
       if (!s.frames.empty()) {
+        const fs::path frames_dir = out_dir / "traces" / (std::to_string(ctx.index) + "_frames");
         fs::create_directories(frames_dir);
-        opts.run.before_step = [&](std::size_t row, const film::observation& seen, const film::action& act) {
+        opts.run.before_step = [&frame_rows, frames_dir](std::size_t row, const film::observation& seen,
+                                                         const film::action& act) {
           if (row >= frame_rows.first && row <= frame_rows.second) write_frame(frames_dir, row, seen, act);
         };
       }

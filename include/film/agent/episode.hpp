@@ -59,10 +59,10 @@ episode_trace run_episode(E& env, Agent& a, std::string_view goal_text, std::opt
   episode_trace t;
   observation first = env.reset();
   if (opt.setup_look_down) {
-    step_result r = env.step(action::look_down(15));
+    step_result setup = env.step(action::look_down(15));
     ++t.steps;
-    if (!r.success) ++t.env_failures;
-    first = std::move(r.obs);
+    if (!setup.success) ++t.env_failures;
+    first = std::move(setup.obs);
   }
   a.begin_episode(first, goal_text, std::move(known), seed, steps);
   step_result r;

@@ -776,11 +776,12 @@ inline void add_blocked_cell_fillers(scene& s, std::size_t n_fixed, double heigh
   // (uncover_appliances) will move: FloorPlan3's SideTable, whose class-sized box reaches up
   // through the microwave, would otherwise be lowered to a slab under the mug inside it, left
   // inside the microwave's box, covering its floor.
+  const auto is_appliance = [](const scene_object& o) {  // the receptacles uncover_appliances keeps clear
+    return o.cls == alfred_class("Fridge") || o.cls == alfred_class("Microwave");
+  };
   const auto in_appliance = [&](vec3 c) {
     for (std::size_t m = 0; m < n_fixed && opt.uncover_appliances; ++m)
-      if ((s.objects[m].cls == alfred_class("Fridge") || s.objects[m].cls == alfred_class("Microwave")) &&
-          s.objects[m].box.contains(c))
-        return true;
+      if (is_appliance(s.objects[m]) && s.objects[m].box.contains(c)) return true;
     return false;
   };
   for (std::size_t r = 0; r < n_fixed; ++r) {
@@ -920,7 +921,7 @@ inline void add_blocked_cell_fillers(scene& s, std::size_t n_fixed, double heigh
   // appliance's lower half is what the appliance stands on (FloorPlan3's SideTable under the
   // microwave, recorded at 1.24 m): it goes under it.
   for (std::size_t m = 0; m < n_fixed && opt.uncover_appliances; ++m) {
-    if (s.objects[m].cls != alfred_class("Fridge") && s.objects[m].cls != alfred_class("Microwave")) continue;
+    if (!is_appliance(s.objects[m])) continue;
     for (std::size_t k = 0; k < n_fixed; ++k) {
       aabb& M = s.objects[m].box;
       aabb& C = s.objects[k].box;
