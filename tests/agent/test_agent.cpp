@@ -167,6 +167,11 @@ TEST_CASE("agent: a bad configuration is refused by the constructor, naming the 
                     Contains("same_place_height_tolerance_m -0.1") && Contains(">= 0"));
   CHECK_THROWS_WITH(make([](film::agent_config& c) { c.same_place_height_tolerance_m = INFINITY; }),
                     Contains("same_place_height_tolerance_m"));
+  CHECK_THROWS_WITH(make([](film::agent_config& c) { c.search_inside_instances = {film::alfred_class("Cabinet"), -1}; }),
+                    Contains("search_inside_instances holds class id -1") && Contains("not an ALFRED class id"));
+  CHECK_THROWS_WITH(make([](film::agent_config& c) { c.failed_pickup_receptacles = {film::class_id{5000}}; }),
+                    Contains("failed_pickup_receptacles holds class id 5000"));
+  CHECK_NOTHROW(make([](film::agent_config& c) { film::presets::enable_film_plus(c); }));
   CHECK_NOTHROW(make([](film::agent_config& c) {
     c.same_place_min_overlap = 0.0;
     c.same_place_height_tolerance_m = 0.0;

@@ -744,6 +744,26 @@ TEST_CASE("agent episodes: a target inside a closed fridge or microwave is found
   CHECK(without.count == 0);  // the target is never in view
 }
 
+TEST_CASE("agent episodes: a target in one of many closed cabinets or drawers is found by opening them one by one "
+          "(search_inside_instances)",
+          "[agent][e2e][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  // train episodes of film_eval (twenty-seventh session) whose target starts in a closed cabinet
+  // (a soap bar, a bowl) or in one of a dresser's drawers (a tissue box): film+ opens only the
+  // fridge and the microwave to search, so it looked until the step limit.
+  const std::vector<eval_episode> episodes{
+      {"pick_clean_then_place_in_recep-SoapBar-None-BathtubBasin-402/trial_T20190908_004355_402711", 0, 1486},
+      {"pick_and_place_simple-TissueBox-None-Dresser-301/trial_T20190906_221445_679815", 0, 889},
+      {"pick_cool_then_place_in_recep-Bowl-None-DiningTable-23/trial_T20190908_140213_904372", 0, 1594}};
+  const eval_on_off r = eval_successes_on_and_off(*alfred, "train", episodes, [](film::agent_config& c, bool on) {
+    if (!on) c.search_inside_instances.clear();
+  });
+  INFO("successful episodes of 3:" << r.tasks);
+  CHECK(r.with == 3);
+  CHECK(r.without == 0);
+}
+
 TEST_CASE("agent episodes: a target seen inside a closed microwave is picked up after opening it "
           "(search_inside_after_failed_pickups)",
           "[agent][e2e][data]") {

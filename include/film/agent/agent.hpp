@@ -194,6 +194,14 @@ class agent {
     detail::require(std::isfinite(cfg_.same_place_height_tolerance_m) && cfg_.same_place_height_tolerance_m >= 0.0,
                     "film::agent::agent(): same_place_height_tolerance_m ", cfg_.same_place_height_tolerance_m,
                     " must be finite and >= 0");
+    const std::pair<const char*, const std::vector<class_id>*> lists[] = {
+        {"search_inside_receptacles", &cfg_.search_inside_receptacles},
+        {"failed_pickup_receptacles", &cfg_.failed_pickup_receptacles},
+        {"search_inside_instances", &cfg_.search_inside_instances}};
+    for (const auto& [name, list] : lists)
+      for (const class_id r : *list)
+        detail::require(r >= 0 && static_cast<std::size_t>(r) < vocabulary_size, "film::agent::agent(): ", name,
+                        " holds class id ", r, ", not an ALFRED class id (0 to ", vocabulary_size - 1, ")");
   }
 
   /// Starts an episode on its first frame.
@@ -272,6 +280,12 @@ class agent {
     open_classes_.clear();
     opened_to_search_ = no_class;
     inside_check_due_ = close_due_ = false;
+    searched_.reset(map_.plane_size());
+    last_searched_.reset(map_.plane_size());
+    instance_opening_ = instance_opened_ = instance_closing_ = false;
+    instance_target_ = no_class;
+    instance_step_ = 0;
+    instances_exhausted_.clear();
     perceive(first);
   }
 
@@ -327,7 +341,7 @@ class agent {
   /// automaton, then perceives the new frame into the map.
   void observe(const step_result& r) {
     const bool changed = frame_changed(r.obs);
-    bool mark_placed = false, mark_put = false;
+    bool mark_placed = false, mark_put = false, record_open_view = false;
     const outcome_report rep = automaton_.observe({r.success, changed, true});
     agent_log_entry& e = log_.back();
     e.env_success = r.success;
@@ -382,9 +396,13 @@ class agent {
     if (rep.delete_nearest_goal_region) delete_nearest_region(automaton_.target_class());
     if (rep.completed_subtask && opened_to_search_ != no_class) {
       const subtask& done_st = automaton_.subtasks()[*rep.completed_subtask];
-      if (automaton_.is_inserted(*rep.completed_subtask) && done_st.action == action_kind::open_object)
+      if (automaton_.is_inserted(*rep.completed_subtask) && done_st.action == action_kind::open_object) {
         inside_check_due_ = true;  // once the frame inside is mapped: close again unless the target is there
-      else if (done_st.action == action_kind::pickup_object && reopened_later(opened_to_search_))
+        if (instance_opening_) {
+          record_searched_instance(last_action_.mask);  // labels_ and depth are still the Open's frame's
+          instance_opened_ = record_open_view = true;
+        }
+      } else if (done_st.action == action_kind::pickup_object && reopened_later(opened_to_search_))
         close_due_ = true;
     }
     if (rep.goal_changed) new_target();
@@ -399,6 +417,7 @@ class agent {
       resample_search_goal();
     }
     perceive(r.obs);
+    if (record_open_view) record_opened_instance(opened_to_search_, last_action_.mask);
     // After the frame that shows the object on the receptacle is in the map (before it, the map
     // holds the object where it was picked up, so nothing near the receptacle would be marked).
     if (mark_put) {
@@ -605,6 +624,8 @@ class agent {
     if (restricts_to_first(cls)) keep_first_receptacle(want);
     if (put_view_ && !holding_ && cls == put_receptacle_) keep_most_overlapping(want, put_target_mask_);
     if (cls == faucet_id && put_basin_centre_) keep_nearest_instance(want, *put_basin_centre_);  // set by a SinkBasin put
+    if (instance_opening_ && cls == opened_to_search_) drop_instances_at(want, searched_);  // search_inside_instances
+    if (instance_closing_ && cls == automaton_.current_subtask().object) keep_instance_at(want, last_searched_, true);
     const auto best = static_cast<std::int32_t>(std::max_element(counts_.begin(), counts_.end()) - counts_.begin());
     if (counts_[static_cast<std::size_t>(best)] == 0) return;
     for (std::size_t i = 0; i < n; ++i) out[i] = (labels_[i] == want && instances_[i] == best) ? 1 : 0;
@@ -807,12 +828,23 @@ class agent {
   /// (at_place()); none otherwise (the first receptacle is not in view: putting into another
   /// instance fails ALFRED's goal). Heights tell apart stacked shelves and drawers, which share
   /// their map cells.
-  void keep_first_receptacle(class_id want) {
-    place_hits(want, first_place_);
+  void keep_first_receptacle(class_id want) { keep_instance_at(want, first_place_, true); }
+  /// Keeps (in counts_) only the instance of `want` with the most pixels where `place` was seen, if
+  /// it is there (at_place()); otherwise none when `or_none`, else every instance (FILM's rule).
+  void keep_instance_at(class_id want, const detail::seen_place& place, bool or_none) {
+    place_hits(want, place);
     const auto best = static_cast<std::size_t>(std::max_element(hits_.begin(), hits_.end()) - hits_.begin());
     const bool found = at_place(best);
+    if (!found && !or_none) return;
     for (std::size_t k = 0; k < counts_.size(); ++k)
       if (k != best || !found) counts_[k] = 0;
+  }
+  /// Drops (from counts_) the instances of `want` with at_place() on `place`.
+  void drop_instances_at(class_id want, const detail::seen_place& place) {
+    if (!place.any) return;
+    place_hits(want, place);
+    for (std::size_t k = 0; k < counts_.size(); ++k)
+      if (at_place(k)) counts_[k] = 0;
   }
   /// agent_config::place_second_with_first: where the pixels of `mask` (the first receptacle's
   /// interaction mask, on the current frame) were seen, and, dilated by one cell, its cells' zone.
@@ -995,16 +1027,21 @@ class agent {
   // -- agent_config::search_inside_receptacles (not FILM) -----------------------------------
   /// True when either search-inside trigger is configured.
   [[nodiscard]] bool opens_to_search() const noexcept {
-    return !cfg_.search_inside_receptacles.empty() || !cfg_.failed_pickup_receptacles.empty();
+    return !cfg_.search_inside_receptacles.empty() || !cfg_.failed_pickup_receptacles.empty() ||
+           !cfg_.search_inside_instances.empty();
   }
   /// Between decisions: inserts the Close of the receptacle opened to search when it is due, or the
   /// Open of a receptacle to search when the current target has been missing long enough.
   void search_inside_receptacles() {
     if (!automaton_.between_decisions()) return;
     if (automaton_.is_inserted(automaton_.state().pointer) && inserted_decisions_ >= cfg_.search_inside_give_up_decisions) {
-      if (automaton_.current_subtask().action == action_kind::open_object) opened_to_search_ = no_class;  // never opened
+      if (automaton_.current_subtask().action == action_kind::open_object) {  // never opened
+        if (instance_opening_) instances_exhausted_.push_back(opened_to_search_);  // none left within reach
+        opened_to_search_ = no_class;
+      }
       automaton_.drop_inserted_subtask();
       new_target();
+      return;  // the resumed subtask may start with a horizon change: not between decisions any more
     }
     const subtask cur = automaton_.current_subtask();
     if (inside_check_due_) {  // the receptacle is open and its inside mapped
@@ -1014,6 +1051,8 @@ class agent {
     if (close_due_) {
       close_due_ = false;
       insert_subtask({opened_to_search_, action_kind::close_object, false});
+      instance_closing_ = instance_opened_;  // close that instance, not another one in view
+      instance_opened_ = false;
       opened_to_search_ = no_class;
       return;
     }
@@ -1022,7 +1061,6 @@ class agent {
     const bool failed_inside = cfg_.search_inside_after_failed_pickups > 0 && cur.action == action_kind::pickup_object &&
                                failed_pickups_ >= cfg_.search_inside_after_failed_pickups && !hidden_repick(cur.object);
     if (!failed_inside) {
-      if (unseen_decisions_ < cfg_.search_inside_after_decisions) return;
       if (cur.action != action_kind::pickup_object && cur.action != action_kind::slice_object &&
           cur.action != action_kind::put_object)
         return;
@@ -1038,11 +1076,73 @@ class agent {
       insert_subtask({r, action_kind::open_object, true});
       return true;
     };
-    for (const class_id r : cfg_.search_inside_receptacles)
-      if (try_open(r)) return;
-    if (failed_inside)
+    if (failed_inside || unseen_decisions_ >= cfg_.search_inside_after_decisions)
+      for (const class_id r : cfg_.search_inside_receptacles)
+        if (try_open(r)) return;
+    if (failed_inside) {
       for (const class_id r : cfg_.failed_pickup_receptacles)
         if (try_open(r)) return;
+      return;
+    }
+    open_next_instance(cur);
+  }
+  /// agent_config::search_inside_instances: inserts the Open of the next instance to search for
+  /// `cur`'s target, at once when an instance search for this subtask runs already.
+  void open_next_instance(const subtask& cur) {
+    if (cfg_.search_inside_instances.empty()) return;
+    if (cur.action != action_kind::pickup_object && cur.action != action_kind::slice_object) return;
+    const std::optional<std::size_t> step = automaton_.template_progress();
+    if (!step) return;
+    const bool running = instance_target_ == cur.object && instance_step_ == *step;
+    if (!running) {
+      // With the parser's other readings kept, a reading that fits the scene is tried first (the
+      // reparse runs after this in act(), at reparse_after_decisions).
+      const std::size_t after = alternatives_.empty() ? cfg_.search_instances_after_decisions
+                                                      : std::max(cfg_.search_instances_after_decisions, cfg_.reparse_after_decisions + 1);
+      if (unseen_decisions_ < after) return;
+      instance_target_ = cur.object;
+      instance_step_ = *step;
+      instances_exhausted_.clear();
+    }
+    for (const class_id r : cfg_.search_inside_instances) {
+      if (r == cur.object || !can_hold(r, cur.object) || !region_on_map(r)) continue;
+      if (std::find(instances_exhausted_.begin(), instances_exhausted_.end(), r) != instances_exhausted_.end()) continue;
+      opened_to_search_ = r;
+      insert_subtask({r, action_kind::open_object, true});
+      instance_opening_ = true;
+      return;
+    }
+  }
+  /// agent_config::search_inside_instances: where the pixels of `mask` (the Open's interaction
+  /// mask, on the frame it was chosen on) were seen, into the searched instances and the last one.
+  void record_searched_instance(const std::vector<std::uint8_t>& mask) {
+    last_searched_.reset(map_.plane_size());
+    if (mask.size() == labels_.size()) add_searched_points([&](std::size_t i) { return mask[i] != 0; });
+  }
+  /// On the first frame after that Open: the same for the instance of `cls` that covers most of
+  /// `mask` (the opened instance, its door and inside now in view, as later frames show it).
+  void record_opened_instance(class_id cls, const std::vector<std::uint8_t>& mask) {
+    if (mask.size() != labels_.size() || cls < 0) return;
+    const class_id want = static_cast<std::size_t>(cls) < vocabulary_size ? alias_[static_cast<std::size_t>(cls)] : cls;
+    hits_.clear();
+    for (std::size_t i = 0; i < labels_.size(); ++i) {
+      if (mask[i] == 0 || labels_[i] != want || instances_[i] < 0) continue;
+      const auto k = static_cast<std::size_t>(instances_[i]);
+      if (k >= hits_.size()) hits_.resize(k + 1, 0);
+      ++hits_[k];
+    }
+    if (hits_.empty()) return;
+    const auto best = static_cast<std::int32_t>(std::max_element(hits_.begin(), hits_.end()) - hits_.begin());
+    add_searched_points([&](std::size_t i) { return labels_[i] == want && instances_[i] == best; });
+  }
+  template <class Keep>
+  void add_searched_points(Keep&& keep) {
+    for_each_pixel_point(std::forward<Keep>(keep), [&](std::size_t, cell c, double height_m) {
+      if (!map_.geometry().contains(c)) return;
+      const std::size_t j = map_.geometry().index(c);
+      searched_.add(j, static_cast<float>(height_m));
+      last_searched_.add(j, static_cast<float>(height_m));
+    });
   }
 
   /// True when a subtask after the current one opens `r` (so it must be closed before).
@@ -1067,6 +1167,8 @@ class agent {
     unseen_decisions_ = 0;
     inserted_decisions_ = 0;
     failed_pickups_ = 0;
+    instance_opening_ = instance_closing_ = false;
+    mask_class_.reset();  // target_mask() reads instance_opening_ and instance_closing_
   }
 
   // -- goals -------------------------------------------------------------------------------
@@ -1085,11 +1187,13 @@ class agent {
   struct region_test {
     const agent& self;
     const float* channel;  // nullptr when the class has no channel
-    bool hidden, sighting, first_only, placed_out;
-    /// True when no cell can be in the region (no channel, no sightings, no hidden repick).
-    [[nodiscard]] bool empty() const noexcept { return channel == nullptr && !sighting && !hidden; }
+    bool hidden, sighting, first_only, placed_out, opened_instance;
+    /// True when no cell can be in the region (no channel, no sightings, no hidden repick, no
+    /// instance opened to search being closed).
+    [[nodiscard]] bool empty() const noexcept { return channel == nullptr && !sighting && !hidden && !opened_instance; }
     [[nodiscard]] bool operator()(std::size_t i) const noexcept {
       if (hidden) return self.hidden_goal_[i] != 0 && !self.deleted_[i];
+      if (opened_instance) return self.last_searched_.cells[i] != 0;
       return ((channel != nullptr && channel[i] > 0.0f) || (sighting && self.sighted_[i] != 0)) && !self.deleted_[i] &&
              !(placed_out && self.placed_.cells[i]) && (!first_only || self.first_zone_[i]);
     }
@@ -1100,7 +1204,8 @@ class agent {
             hidden_repick(cls),
             cfg_.target_sighting && cls == sighted_class_,
             restricts_to_first(cls),
-            cls == instruction_.object_target};
+            cls == instruction_.object_target,
+            instance_closing_ && last_searched_.any && cls == automaton_.current_subtask().object};
   }
   /// True when a cell of `a`'s region has a cell of `b`'s region among its 8 neighbours or is one.
   [[nodiscard]] bool regions_touch(class_id a, class_id b) const {
@@ -1402,6 +1507,15 @@ class agent {
   std::vector<class_id> open_classes_;  // classes the agent opened and has not closed since
   class_id opened_to_search_ = no_class;
   bool inside_check_due_ = false, close_due_ = false;
+  // agent_config::search_inside_instances: where the instances opened to search were seen (all, and
+  // the last one), whether the current subtask is an instance's inserted Open or Close, whether
+  // that instance is open, which target and template step the search runs for, and the classes
+  // whose Open was given up in it.
+  detail::seen_place searched_, last_searched_;
+  bool instance_opening_ = false, instance_opened_ = false, instance_closing_ = false;
+  class_id instance_target_ = no_class;
+  std::size_t instance_step_ = 0;
+  std::vector<class_id> instances_exhausted_;
 };
 
 FILM_END_NAMESPACE

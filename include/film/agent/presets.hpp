@@ -188,6 +188,23 @@ struct agent_config {
   /// failed-pickup rule opens them: searching every cabinet for an unseen target would cost more
   /// than it finds. film+: {Cabinet, Drawer}.
   std::vector<class_id> failed_pickup_receptacles{};
+  /// Not in FILM (empty = none). Receptacle classes with many instances in a room that the agent
+  /// opens one instance at a time to search, when the current subtask's target (to pick up or
+  /// slice) has not been on the map for `search_instances_after_decisions` decisions of that
+  /// subtask and search_inside_receptacles has nothing left to open: an Open of the class is
+  /// inserted whose interaction mask leaves out the instances opened to search before (where
+  /// their pixels were seen, heights included, so the drawers of one chest stay apart). If the
+  /// target is not on the map once the instance is open, the agent closes that instance and opens
+  /// the next at once, until the target is on the map or an Open is given up
+  /// (search_inside_give_up_decisions: no unsearched instance was reached). film+: {Cabinet,
+  /// Drawer} (train: 12 of the 25 targets never found in a closed receptacle lie in a cabinet or
+  /// drawer the expert opens; docs/agent.md).
+  std::vector<class_id> search_inside_instances{};
+  /// search_inside_instances: decisions of a subtask, with its target not on the map, before the
+  /// first instance is opened; more than `reparse_after_decisions` while the agent keeps other
+  /// readings of the instruction (reparse_alternatives: a misread class is read again before it is
+  /// searched for in cabinets, where an instance of it may well lie).
+  std::size_t search_instances_after_decisions = 250;
   /// Not in FILM (0 = FILM: the episode runs on the parser's one reading of the instruction). With
   /// a parser that ranks its readings (film::NBestInstructionParser) and no ground-truth
   /// instruction, the agent keeps the parser's next `reparse_alternatives` readings that expand
@@ -297,6 +314,7 @@ inline constexpr std::size_t film_plus_early_fallback_degree = 30;
 /// `faucet_nearest_put_basin`, `target_sighting`, `ahead_free_uses_blocked_moves`,
 /// `search_inside_receptacles` = {Fridge, Microwave}
 /// with `search_inside_after_failed_pickups` = 2 and `failed_pickup_receptacles` = {Cabinet, Drawer},
+/// `search_inside_instances` = {Cabinet, Drawer} after `search_instances_after_decisions` = 250,
 /// `reparse_alternatives` = 10 after `reparse_after_decisions` = 400 (docs/agent.md), and the planner's
 /// `relaxed_obstacle_dilation` = 2, `fallback_from_first_decision`, `stop_when_blocked_near_goal`,
 /// `square_goal_fallback` = 18, `early_fallback_degree` = `film_plus_early_fallback_degree`,
@@ -332,6 +350,7 @@ inline void enable_film_plus(agent_config& c, depth_source depth = depth_source:
   c.search_inside_receptacles = {alfred_class("Fridge"), alfred_class("Microwave")};
   c.search_inside_after_failed_pickups = 2;
   c.failed_pickup_receptacles = {alfred_class("Cabinet"), alfred_class("Drawer")};
+  c.search_inside_instances = {alfred_class("Cabinet"), alfred_class("Drawer")};
   c.reparse_alternatives = 10;
   c.reparse_after_decisions = 400;
 }
