@@ -551,8 +551,7 @@ class agent {
     instances_.resize(n);
     depth_.estimate_depth(obs, make_view(depth_buf_.data(), h, w));
     segmenter_.segment(obs, {make_view(labels_.data(), h, w), make_view(instances_.data(), h, w)});
-    for (auto& l : labels_)
-      if (l >= 0 && static_cast<std::size_t>(l) < vocabulary_size) l = alias_[static_cast<std::size_t>(l)];
+    for (auto& l : labels_) l = aliased(l);
     // FILM_SPEC §1.2: while holding an object, near pixels (the object itself) are not mapped.
     if (holding_)
       for (auto& d : depth_buf_)
@@ -607,7 +606,7 @@ class agent {
     const std::size_t n = labels_.size();
     out.assign(n, 0);
     if (cls < 0) return;
-    const class_id want = static_cast<std::size_t>(cls) < vocabulary_size ? alias_[static_cast<std::size_t>(cls)] : cls;
+    const class_id want = aliased(cls);
     counts_.clear();
     for (std::size_t i = 0; i < n; ++i) {
       if (labels_[i] != want || instances_[i] < 0) continue;
@@ -891,7 +890,7 @@ class agent {
   /// pixels whose colour changed too.
   void mark_put_object() {
     put_place_.reset(map_.plane_size());
-    const class_id want = static_cast<std::size_t>(put_class_) < vocabulary_size ? alias_[static_cast<std::size_t>(put_class_)] : put_class_;
+    const class_id want = aliased(put_class_);
     if (prev_labels_.size() != labels_.size()) return;
     const auto mark = [&](std::size_t, cell c, double height_m) {
       if (map_.geometry().contains(c)) put_place_.add(map_.geometry().index(c), static_cast<float>(height_m));
@@ -1091,6 +1090,8 @@ class agent {
   void open_next_instance(const subtask& cur) {
     if (cfg_.search_inside_instances.empty()) return;
     if (cur.action != action_kind::pickup_object && cur.action != action_kind::slice_object) return;
+    if (cfg_.search_instances_below_failures > 0 && automaton_.state().failures >= cfg_.search_instances_below_failures)
+      return;
     const std::optional<std::size_t> step = automaton_.template_progress();
     if (!step) return;
     const bool running = instance_target_ == cur.object && instance_step_ == *step;
@@ -1123,7 +1124,7 @@ class agent {
   /// `mask` (the opened instance, its door and inside now in view, as later frames show it).
   void record_opened_instance(class_id cls, const std::vector<std::uint8_t>& mask) {
     if (mask.size() != labels_.size() || cls < 0) return;
-    const class_id want = static_cast<std::size_t>(cls) < vocabulary_size ? alias_[static_cast<std::size_t>(cls)] : cls;
+    const class_id want = aliased(cls);
     hits_.clear();
     for (std::size_t i = 0; i < labels_.size(); ++i) {
       if (mask[i] == 0 || labels_[i] != want || instances_[i] < 0) continue;
@@ -1135,6 +1136,7 @@ class agent {
     const auto best = static_cast<std::int32_t>(std::max_element(hits_.begin(), hits_.end()) - hits_.begin());
     add_searched_points([&](std::size_t i) { return labels_[i] == want && instances_[i] == best; });
   }
+  /// Adds the points of the pixels for which `keep(pixel index)` holds to searched_ and last_searched_.
   template <class Keep>
   void add_searched_points(Keep&& keep) {
     for_each_pixel_point(std::forward<Keep>(keep), [&](std::size_t, cell c, double height_m) {
@@ -1289,8 +1291,12 @@ class agent {
   }
   [[nodiscard]] std::optional<std::size_t> channel_for(class_id cls) const {
     if (cls < 0) return std::nullopt;
-    const class_id c = static_cast<std::size_t>(cls) < vocabulary_size ? alias_[static_cast<std::size_t>(cls)] : cls;
-    return map_.find_channel(c);
+    return map_.find_channel(aliased(cls));
+  }
+  /// `cls` through FILM's aliases (the label the segmentation and the map use for it); classes
+  /// beyond ALFRED's vocabulary, and no_class, are their own.
+  [[nodiscard]] class_id aliased(class_id cls) const noexcept {
+    return cls >= 0 && static_cast<std::size_t>(cls) < vocabulary_size ? alias_[static_cast<std::size_t>(cls)] : cls;
   }
 
   /// Fills goal_ with the found region (FILM_SPEC §2.4) or the search goal cell.

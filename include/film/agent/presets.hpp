@@ -205,6 +205,12 @@ struct agent_config {
   /// readings of the instruction (reparse_alternatives: a misread class is read again before it is
   /// searched for in cabinets, where an instance of it may well lie).
   std::size_t search_instances_after_decisions = 250;
+  /// search_inside_instances: an instance is opened only while the episode has fewer failed
+  /// actions than this (ALFRED ends an episode at automaton_config::max_failures, 10): opening
+  /// instances one by one collects failures (an Open refused as too far under learned depth, a
+  /// blocked move on the way), and a search that ends the episode loses what a longer plain
+  /// search may still find. 0 = no limit.
+  std::size_t search_instances_below_failures = 7;
   /// Not in FILM (0 = FILM: the episode runs on the parser's one reading of the instruction). With
   /// a parser that ranks its readings (film::NBestInstructionParser) and no ground-truth
   /// instruction, the agent keeps the parser's next `reparse_alternatives` readings that expand
@@ -314,7 +320,8 @@ inline constexpr std::size_t film_plus_early_fallback_degree = 30;
 /// `faucet_nearest_put_basin`, `target_sighting`, `ahead_free_uses_blocked_moves`,
 /// `search_inside_receptacles` = {Fridge, Microwave}
 /// with `search_inside_after_failed_pickups` = 2 and `failed_pickup_receptacles` = {Cabinet, Drawer},
-/// `search_inside_instances` = {Cabinet, Drawer} after `search_instances_after_decisions` = 250,
+/// `search_inside_instances` = {Cabinet, Drawer} after `search_instances_after_decisions` = 250 and
+/// below `search_instances_below_failures` = 7,
 /// `reparse_alternatives` = 10 after `reparse_after_decisions` = 400 (docs/agent.md), and the planner's
 /// `relaxed_obstacle_dilation` = 2, `fallback_from_first_decision`, `stop_when_blocked_near_goal`,
 /// `square_goal_fallback` = 18, `early_fallback_degree` = `film_plus_early_fallback_degree`,
