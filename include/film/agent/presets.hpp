@@ -185,8 +185,8 @@ struct agent_config {
   std::size_t search_inside_after_failed_pickups = 0;
   /// search_inside_after_failed_pickups: classes that rule may open besides
   /// search_inside_receptacles (a spray bottle seen in a closed cabinet). Only the
-  /// failed-pickup rule opens them: searching every cabinet for an unseen target would cost more
-  /// than it finds. film+: {Cabinet, Drawer}.
+  /// failed-pickup rule opens them (for a target not seen, search_inside_instances below opens
+  /// cabinets and drawers one at a time, much later). film+: {Cabinet, Drawer}.
   std::vector<class_id> failed_pickup_receptacles{};
   /// Not in FILM (empty = none). Receptacle classes with many instances in a room that the agent
   /// opens one instance at a time to search, when the current subtask's target (to pick up or
@@ -197,8 +197,9 @@ struct agent_config {
   /// target is not on the map once the instance is open, the agent closes that instance and opens
   /// the next at once, until the target is on the map or an Open is given up
   /// (search_inside_give_up_decisions: no unsearched instance was reached). film+: {Cabinet,
-  /// Drawer} (train: 12 of the 25 targets never found in a closed receptacle lie in a cabinet or
-  /// drawer the expert opens; docs/agent.md).
+  /// Drawer} (ALFRED's train trajectories before the rule: of 25 targets never found in a closed
+  /// receptacle, 13 were reachable by the expert's plan in film::sim, 12 of them in a cabinet or
+  /// a drawer; docs/agent.md).
   std::vector<class_id> search_inside_instances{};
   /// search_inside_instances: decisions of a subtask, with its target not on the map, before the
   /// first instance is opened; more than `reparse_after_decisions` while the agent keeps other
