@@ -764,6 +764,31 @@ TEST_CASE("agent episodes: a target in one of many closed cabinets or drawers is
   CHECK(r.without == 0);
 }
 
+TEST_CASE("agent episodes: with degraded perception, the cabinet search does not run into ALFRED's failure limit "
+          "(search_instances_below_failures)",
+          "[agent][e2e][data]") {
+  const auto alfred = film::testing::alfred_data_dir();
+  FILM_REQUIRE_DATA(alfred, "ALFRED data");
+  // valid_seen 170 and 174 with degraded perception, film_eval's seeds (twenty-seventh session):
+  // after 5-7 bumps the search's refused Opens, wrong Closes and bumps reached 10 failed actions,
+  // where the plain search found the plunger by step 570.
+  const std::vector<eval_episode> episodes{
+      {"pick_and_place_simple-Plunger-None-Cabinet-406/trial_T20190906_200341_074379", 0, 170},
+      {"pick_and_place_simple-Plunger-None-Cabinet-414/trial_T20190909_031040_889814", 1, 174}};
+  const eval_on_off r = eval_episodes_on_and_off(*alfred, "valid_seen", episodes, [&](const auto& traj, std::uint64_t seed,
+                                                                                       const world_options& world, bool on) {
+    bool success = false;
+    (void)run_film_plus_with<film::degraded_perception>(
+        degraded_perception_seeded, traj, *alfred, seed,
+        [on](film::agent_config& c) { if (!on) c.search_instances_below_failures = 0; },
+        [&](film::sim::simulator& sim) { return goal_env{sim, success}; }, world);
+    return std::size_t{success ? 1u : 0u};
+  });
+  INFO("successful episodes of 2:" << r.tasks);
+  CHECK(r.with == 2);
+  CHECK(r.without == 0);
+}
+
 TEST_CASE("agent episodes: a target seen inside a closed microwave is picked up after opening it "
           "(search_inside_after_failed_pickups)",
           "[agent][e2e][data]") {
