@@ -602,19 +602,27 @@ std::pair<rule_run, rule_run> successes_on_and_off(const std::vector<std::filesy
   });
 }
 
-// Successful film+ episodes (goal_env) of `episodes` of `split`, run as film_eval ran them, with a
-// rule on and off: `edit(config, on)` switches it (eval_episodes_on_and_off()).
-template <class Edit>
-eval_on_off eval_successes_on_and_off(const std::filesystem::path& alfred, std::string_view split,
-                                      const std::vector<eval_episode>& episodes, Edit&& edit) {
+// Successful film+ episodes (goal_env) of `episodes` of `split`, run as film_eval ran them (with
+// `perception(seed)` as both perception backends), with a rule on and off: `edit(config, on)`
+// switches it (eval_episodes_on_and_off()).
+template <class Perception, class MakePerception, class Edit>
+eval_on_off eval_successes_on_and_off_with(MakePerception&& perception, const std::filesystem::path& alfred,
+                                           std::string_view split, const std::vector<eval_episode>& episodes, Edit&& edit) {
   return eval_episodes_on_and_off(alfred, split, episodes, [&](const auto& traj, std::uint64_t seed,
                                                                const world_options& world, bool on) {
     bool success = false;
-    (void)run_film_plus(
-        traj, alfred, seed, [&](film::agent_config& c) { edit(c, on); },
+    (void)run_film_plus_with<Perception>(
+        perception, traj, alfred, seed, [&](film::agent_config& c) { edit(c, on); },
         [&](film::sim::simulator& sim) { return goal_env{sim, success}; }, world);
     return std::size_t{success ? 1u : 0u};
   });
+}
+// eval_successes_on_and_off_with() with ground-truth perception.
+template <class Edit>
+eval_on_off eval_successes_on_and_off(const std::filesystem::path& alfred, std::string_view split,
+                                      const std::vector<eval_episode>& episodes, Edit&& edit) {
+  return eval_successes_on_and_off_with<film::ground_truth_perception>(
+      [](std::uint64_t) { return film::ground_truth_perception{}; }, alfred, split, episodes, std::forward<Edit>(edit));
 }
 }  // namespace
 
@@ -775,15 +783,9 @@ TEST_CASE("agent episodes: with degraded perception, the cabinet search does not
   const std::vector<eval_episode> episodes{
       {"pick_and_place_simple-Plunger-None-Cabinet-406/trial_T20190906_200341_074379", 0, 170},
       {"pick_and_place_simple-Plunger-None-Cabinet-414/trial_T20190909_031040_889814", 1, 174}};
-  const eval_on_off r = eval_episodes_on_and_off(*alfred, "valid_seen", episodes, [&](const auto& traj, std::uint64_t seed,
-                                                                                       const world_options& world, bool on) {
-    bool success = false;
-    (void)run_film_plus_with<film::degraded_perception>(
-        degraded_perception_seeded, traj, *alfred, seed,
-        [on](film::agent_config& c) { if (!on) c.search_instances_below_failures = 0; },
-        [&](film::sim::simulator& sim) { return goal_env{sim, success}; }, world);
-    return std::size_t{success ? 1u : 0u};
-  });
+  const eval_on_off r = eval_successes_on_and_off_with<film::degraded_perception>(
+      degraded_perception_seeded, *alfred, "valid_seen", episodes,
+      [](film::agent_config& c, bool on) { if (!on) c.search_instances_below_failures = 0; });
   INFO("successful episodes of 2:" << r.tasks);
   CHECK(r.with == 2);
   CHECK(r.without == 0);
