@@ -680,14 +680,25 @@ class agent {
   /// agent_config::pick_up_receptacle_put_into: keeps (in counts_) only the instance of `want` with
   /// the most pixels in `mask` (a frame mask of the same view); FILM's rule when none has any.
   void keep_most_overlapping(class_id want, const std::vector<std::uint8_t>& mask) {
-    if (mask.size() != labels_.size() || counts_.empty()) return;
-    hits_.assign(counts_.size(), 0);
-    for (std::size_t i = 0; i < labels_.size(); ++i)
-      if (mask[i] != 0 && labels_[i] == want && instances_[i] >= 0) ++hits_[static_cast<std::size_t>(instances_[i])];
-    const auto best = static_cast<std::size_t>(std::max_element(hits_.begin(), hits_.end()) - hits_.begin());
-    if (hits_[best] == 0) return;
+    if (counts_.empty()) return;
+    const std::optional<std::size_t> best = most_overlapping_instance(want, mask);
+    if (!best) return;
     for (std::size_t k = 0; k < counts_.size(); ++k)
-      if (k != best) counts_[k] = 0;
+      if (k != *best) counts_[k] = 0;
+  }
+  /// The instance of label `want` with the most pixels in `mask` (a frame mask of the current
+  /// view; ties: the lowest instance), nullopt when none has any.
+  [[nodiscard]] std::optional<std::size_t> most_overlapping_instance(class_id want, const std::vector<std::uint8_t>& mask) {
+    if (mask.size() != labels_.size()) return std::nullopt;
+    hits_.clear();
+    for (std::size_t i = 0; i < labels_.size(); ++i) {
+      if (mask[i] == 0 || labels_[i] != want || instances_[i] < 0) continue;
+      const auto k = static_cast<std::size_t>(instances_[i]);
+      if (k >= hits_.size()) hits_.resize(k + 1, 0);
+      ++hits_[k];
+    }
+    if (hits_.empty()) return std::nullopt;
+    return static_cast<std::size_t>(std::max_element(hits_.begin(), hits_.end()) - hits_.begin());
   }
   /// Per instance of label `want` in the frame: how many of its pixels (with depth) lie where
   /// `place` was seen (seen_place::near() with `same_place_height_tolerance_m`). Fills seen_ and
@@ -1123,18 +1134,12 @@ class agent {
   /// On the first frame after that Open: the same for the instance of `cls` that covers most of
   /// `mask` (the opened instance, its door and inside now in view, as later frames show it).
   void record_opened_instance(class_id cls, const std::vector<std::uint8_t>& mask) {
-    if (mask.size() != labels_.size() || cls < 0) return;
+    if (cls < 0) return;
     const class_id want = aliased(cls);
-    hits_.clear();
-    for (std::size_t i = 0; i < labels_.size(); ++i) {
-      if (mask[i] == 0 || labels_[i] != want || instances_[i] < 0) continue;
-      const auto k = static_cast<std::size_t>(instances_[i]);
-      if (k >= hits_.size()) hits_.resize(k + 1, 0);
-      ++hits_[k];
-    }
-    if (hits_.empty()) return;
-    const auto best = static_cast<std::int32_t>(std::max_element(hits_.begin(), hits_.end()) - hits_.begin());
-    add_searched_points([&](std::size_t i) { return labels_[i] == want && instances_[i] == best; });
+    const std::optional<std::size_t> best = most_overlapping_instance(want, mask);
+    if (!best) return;
+    const auto k = static_cast<std::int32_t>(*best);
+    add_searched_points([&](std::size_t i) { return labels_[i] == want && instances_[i] == k; });
   }
   /// Adds the points of the pixels for which `keep(pixel index)` holds to searched_ and last_searched_.
   template <class Keep>
